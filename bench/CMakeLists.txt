@@ -1,0 +1,11 @@
+# Google Benchmark executables, one per file bench/bench_*.cpp. See BENCHMARKS.md.
+file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+set(_bench_libs rcnav::engine)
+if(TARGET rcnav_sims)
+  list(APPEND _bench_libs rcnav::sims)
+endif()
+foreach(src ${benches})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ${_bench_libs} benchmark::benchmark ${BLAS_LIBRARIES} rcnav_flags)
+endforeach()

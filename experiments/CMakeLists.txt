@@ -1,0 +1,17 @@
+# experiments: one unit per thesis experiment ID, configs, and the rcnav command line.
+include(${PROJECT_SOURCE_DIR}/cmake/rcnavLibrary.cmake)
+file(GLOB_RECURSE _exp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+set(_exp_deps rcnav::engine)
+if(TARGET rcnav_sims)
+  list(APPEND _exp_deps rcnav::sims)
+endif()
+if(_exp_sources)
+  rcnav_add_library(experiments PUBLIC_DEPS ${_exp_deps} PRIVATE_DEPS tomlplusplus::tomlplusplus fmt::fmt)
+  set(_exp_deps rcnav::experiments)
+endif()
+
+file(GLOB_RECURSE _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(rcnav ${_cli_sources})
+target_include_directories(rcnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(rcnav PRIVATE ${_exp_deps} CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus rcnav_flags)
+install(TARGETS rcnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,43 @@
+#include "rcnav/kernels/threading.hpp"
+
+#include <omp.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+namespace rcnav {
+namespace {
+std::atomic<int> g_threads{0};
+thread_local int t_serial_depth = 0;
+std::mutex g_control_mutex;
+std::unique_ptr<tbb::global_control> g_tbb_control;  // lives until exit
+
+int hardware_threads() noexcept {
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+}  // namespace
+
+int set_thread_count(int threads) {
+  const int n = threads > 0 ? threads : hardware_threads();
+  g_threads.store(n);
+  omp_set_num_threads(n);
+  std::lock_guard lock(g_control_mutex);
+  g_tbb_control = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, n);
+  return n;
+}
+
+int thread_count() noexcept {
+  const int n = g_threads.load();
+  return n > 0 ? n : hardware_threads();
+}
+
+int kernel_threads() noexcept { return t_serial_depth > 0 ? 1 : thread_count(); }
+
+SerialKernelScope::SerialKernelScope() noexcept : previous_(t_serial_depth) { ++t_serial_depth; }
+SerialKernelScope::~SerialKernelScope() { t_serial_depth = previous_; }
+
+}  // namespace rcnav

@@ -1,0 +1,8 @@
+# sims: worlds, robots, sensors, controllers, rollouts (SINAR 2D and e-puck on ODE).
+include(${PROJECT_SOURCE_DIR}/cmake/rcnavLibrary.cmake)
+file(GLOB_RECURSE _sims_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(_sims_sources)
+  rcnav_add_library(sims
+    PUBLIC_DEPS rcnav::kernels TBB::tbb
+    PRIVATE_DEPS PkgConfig::ODE tomlplusplus::tomlplusplus fmt::fmt)
+endif()

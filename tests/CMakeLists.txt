@@ -1,0 +1,32 @@
+# One Catch2 executable per test file (tests/<layer>/test_*.cpp), each case registered with CTest.
+include(Catch)
+add_library(rcnav_catch_main OBJECT catch_main.cpp)
+target_link_libraries(rcnav_catch_main PUBLIC Catch2::Catch2)
+
+set(RCNAV_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+function(rcnav_add_tests folder)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    set(exe ${folder}_${name})
+    add_executable(${exe} ${src})
+    target_link_libraries(${exe} PRIVATE rcnav_catch_main ${ARGN} rcnav_flags)
+    target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    target_compile_definitions(${exe} PRIVATE
+      RCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RCNAV_BINARY_DIR="${PROJECT_BINARY_DIR}"
+      RCNAV_EXE="$<TARGET_FILE:rcnav>")
+    add_dependencies(${exe} rcnav)
+    catch_discover_tests(${exe} TEST_PREFIX "${folder}/" PROPERTIES TIMEOUT 600)
+  endforeach()
+endfunction()
+
+rcnav_add_tests(kernels rcnav::kernels)
+rcnav_add_tests(engine rcnav::engine)
+rcnav_add_tests(cli rcnav::engine)
+if(TARGET rcnav_sims)
+  rcnav_add_tests(sims rcnav::sims)
+endif()
+if(TARGET rcnav_experiments)
+  rcnav_add_tests(experiments rcnav::experiments)
+endif()
+add_subdirectory(consumer)

@@ -1,0 +1,1 @@
+# Consumer test: added with the install step.
