@@ -1,0 +1,96 @@
+#include "rcnav/kernels/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <string>
+
+#include "rcnav/kernels/error.hpp"
+
+namespace rcnav {
+
+namespace {
+
+[[noreturn]] void io_fail(const std::string& action, const std::filesystem::path& path, int err) {
+  throw IoError("cannot " + action + " " + path.string() + ": " + std::strerror(err));
+}
+
+// Writes all of `data`, retrying short writes and EINTR. Returns 0 or an errno value.
+int write_all(int fd, std::string_view data) {
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t w = ::write(fd, data.data() + done, data.size() - done);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  return 0;
+}
+
+// Makes a rename or a file creation in `dir` durable. Failure is not fatal for the caller's
+// data (the file itself is already on disk), and some file systems refuse fsync on
+// directories, so errors are ignored.
+void sync_directory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+std::filesystem::path temporary_beside(const std::filesystem::path& path) {
+  // Unique within the process (counter) and between processes (pid); hidden, so a glob on
+  // "*.npy" does not pick up a half-written file.
+  static std::atomic<unsigned long> counter{0};
+  const std::string name = "." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                           std::to_string(counter.fetch_add(1));
+  return path.parent_path() / name;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
+  if (path.filename().empty()) throw IoError("cannot write " + path.string() + ": not a file name");
+  const std::filesystem::path tmp = temporary_beside(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) io_fail("write", path, errno);
+  int err = write_all(fd, contents);
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
+  if (err != 0) {
+    ::unlink(tmp.c_str());
+    io_fail("write", path, err);
+  }
+  sync_directory(path.parent_path());
+}
+
+void append_line_durably(const std::filesystem::path& path, std::string_view line) {
+  if (line.find('\n') != std::string_view::npos)
+    throw InvalidArgument("append_line_durably: the line for " + path.string() + " contains a newline");
+  // Open without O_CREAT first, to learn whether the file is new (its directory entry then
+  // needs an fsync too).
+  bool created = false;
+  int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0 && errno == ENOENT) {
+    fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0666);
+    created = fd >= 0;
+  }
+  if (fd < 0) io_fail("append to", path, errno);
+  // One write() call with O_APPEND: concurrent appenders never interleave within a line.
+  std::string buffer;
+  buffer.reserve(line.size() + 1);
+  buffer.append(line);
+  buffer.push_back('\n');
+  int err = write_all(fd, buffer);
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) io_fail("append to", path, err);
+  if (created) sync_directory(path.parent_path());
+}
+
+}  // namespace rcnav

@@ -1,0 +1,453 @@
+#include "rcnav/kernels/npy.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "rcnav/kernels/atomic_file.hpp"
+#include "rcnav/kernels/error.hpp"
+
+// The byte decoding below reads little-endian values with memcpy.
+static_assert(std::endian::native == std::endian::little, "rcnav's .npy I/O assumes a little-endian host");
+
+namespace rcnav::npy {
+
+namespace {
+
+constexpr char kMagic[] = "\x93NUMPY";
+constexpr std::size_t kMagicSize = 6;
+constexpr std::size_t kAlignment = 64;  // numpy pads headers so data starts 64-byte aligned
+
+[[noreturn]] void fail(const std::string& name, const std::string& reason) {
+  throw InvalidArgument(name + ": " + reason);
+}
+
+// --- A tiny parser for the Python literal dict of the header -----------------------------
+// Grammar (what numpy writes, plus whitespace and trailing commas anywhere):
+//   dict  := '{' (string ':' value ',')* '}'
+//   value := string | 'True' | 'False' | tuple
+//   tuple := '(' (int ','?)* ')' | '[' ... ']'       int may carry Python 2's 'L' suffix
+struct HeaderValue {
+  enum class Kind { String, Bool, Shape } kind = Kind::String;
+  std::string text;
+  bool flag = false;
+  std::vector<std::size_t> shape;
+};
+
+class HeaderParser {
+ public:
+  HeaderParser(std::string_view text, const std::string& name) : s_(text), name_(name) {}
+
+  std::map<std::string, HeaderValue> parse_dict() {
+    std::map<std::string, HeaderValue> out;
+    expect('{');
+    while (true) {
+      skip_space();
+      if (peek() == '}') { ++pos_; break; }
+      std::string key = parse_string();
+      expect(':');
+      HeaderValue value = parse_value();
+      if (!out.emplace(key, std::move(value)).second) bad("duplicate key '" + key + "'");
+      skip_space();
+      if (peek() == ',') { ++pos_; continue; }
+      expect('}');
+      break;
+    }
+    skip_space();
+    if (pos_ != s_.size()) bad("unexpected text after the dict");
+    return out;
+  }
+
+ private:
+  std::string_view s_;
+  const std::string& name_;
+  std::size_t pos_ = 0;
+
+  [[noreturn]] void bad(const std::string& what) const {
+    fail(name_, "malformed .npy header (" + what + "): " + std::string(s_));
+  }
+  char peek() const { return pos_ < s_.size() ? s_[pos_] : '\0'; }
+  void skip_space() {
+    while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\n' || s_[pos_] == '\r'))
+      ++pos_;
+  }
+  void expect(char c) {
+    skip_space();
+    if (peek() != c) bad(std::string("expected '") + c + "'");
+    ++pos_;
+  }
+  bool accept_word(std::string_view w) {
+    if (s_.substr(pos_, w.size()) == w) { pos_ += w.size(); return true; }
+    return false;
+  }
+  std::string parse_string() {
+    skip_space();
+    const char quote = peek();
+    if (quote != '\'' && quote != '"') bad("expected a quoted string");
+    ++pos_;
+    const std::size_t begin = pos_;
+    while (pos_ < s_.size() && s_[pos_] != quote) {
+      if (s_[pos_] == '\\') bad("escapes in strings are not supported");
+      ++pos_;
+    }
+    if (pos_ >= s_.size()) bad("unterminated string");
+    std::string out(s_.substr(begin, pos_ - begin));
+    ++pos_;
+    return out;
+  }
+  HeaderValue parse_value() {
+    skip_space();
+    HeaderValue v;
+    const char c = peek();
+    if (c == '\'' || c == '"') {
+      v.kind = HeaderValue::Kind::String;
+      v.text = parse_string();
+    } else if (accept_word("True")) {
+      v.kind = HeaderValue::Kind::Bool;
+      v.flag = true;
+    } else if (accept_word("False")) {
+      v.kind = HeaderValue::Kind::Bool;
+      v.flag = false;
+    } else if (c == '(' || c == '[') {
+      v.kind = HeaderValue::Kind::Shape;
+      v.shape = parse_shape(c == '(' ? ')' : ']');
+    } else {
+      bad("unsupported value");
+    }
+    return v;
+  }
+  std::vector<std::size_t> parse_shape(char close) {
+    ++pos_;  // the opening bracket
+    std::vector<std::size_t> shape;
+    while (true) {
+      skip_space();
+      if (peek() == close) { ++pos_; break; }
+      if (peek() < '0' || peek() > '9') bad("shape entries must be non-negative integers");
+      std::size_t value = 0;
+      while (peek() >= '0' && peek() <= '9') {
+        const std::size_t digit = static_cast<std::size_t>(peek() - '0');
+        if (value > (std::numeric_limits<std::size_t>::max() - digit) / 10) bad("shape entry too large");
+        value = value * 10 + digit;
+        ++pos_;
+      }
+      if (peek() == 'L') ++pos_;
+      shape.push_back(value);
+      skip_space();
+      if (peek() == ',') { ++pos_; continue; }
+      if (peek() != close) bad("expected ',' or the end of the shape");
+    }
+    return shape;
+  }
+};
+
+// --- dtypes ----------------------------------------------------------------------------
+enum class Kind { F8, F4, I8, I4, I2, I1, U8, U4, U2, U1, B1 };
+
+struct Dtype {
+  Kind kind;
+  std::size_t itemsize;
+};
+
+std::optional<Dtype> parse_dtype(const std::string& descr) {
+  if (descr.size() < 3) return std::nullopt;
+  const char order = descr[0];
+  const std::string code = descr.substr(1);
+  // One-byte types have no byte order ('|'); multi-byte types must be little-endian.
+  // '=' (native) is little-endian here too (see the static_assert above).
+  const bool one_byte_ok = order == '|' || order == '<' || order == '=';
+  const bool little = order == '<' || order == '=';
+  if (code == "i1" && one_byte_ok) return Dtype{Kind::I1, 1};
+  if (code == "u1" && one_byte_ok) return Dtype{Kind::U1, 1};
+  if (code == "b1" && one_byte_ok) return Dtype{Kind::B1, 1};
+  if (!little) return std::nullopt;
+  if (code == "f8") return Dtype{Kind::F8, 8};
+  if (code == "f4") return Dtype{Kind::F4, 4};
+  if (code == "i8") return Dtype{Kind::I8, 8};
+  if (code == "i4") return Dtype{Kind::I4, 4};
+  if (code == "i2") return Dtype{Kind::I2, 2};
+  if (code == "u8") return Dtype{Kind::U8, 8};
+  if (code == "u4") return Dtype{Kind::U4, 4};
+  if (code == "u2") return Dtype{Kind::U2, 2};
+  return std::nullopt;
+}
+
+template <class T>
+double read_as_double(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return static_cast<double>(v);
+}
+
+double read_element(Kind kind, const char* p) {
+  switch (kind) {
+    case Kind::F8: return read_as_double<double>(p);
+    case Kind::F4: return read_as_double<float>(p);
+    case Kind::I8: return read_as_double<std::int64_t>(p);
+    case Kind::I4: return read_as_double<std::int32_t>(p);
+    case Kind::I2: return read_as_double<std::int16_t>(p);
+    case Kind::I1: return read_as_double<std::int8_t>(p);
+    case Kind::U8: return read_as_double<std::uint64_t>(p);
+    case Kind::U4: return read_as_double<std::uint32_t>(p);
+    case Kind::U2: return read_as_double<std::uint16_t>(p);
+    case Kind::U1: return read_as_double<std::uint8_t>(p);
+    case Kind::B1: return *p != 0 ? 1.0 : 0.0;
+  }
+  return 0.0;
+}
+
+std::uint32_t read_le(const char* p, std::size_t bytes) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < bytes; ++i) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(p[i])) << (8 * i);
+  return v;
+}
+
+// Product of the shape, or nullopt on overflow.
+std::optional<std::size_t> checked_product(const std::vector<std::size_t>& shape) {
+  std::size_t n = 1;
+  for (std::size_t d : shape) {
+    if (d != 0 && n > std::numeric_limits<std::size_t>::max() / d) return std::nullopt;
+    n *= d;
+  }
+  return n;
+}
+
+// Reorders Fortran-order (first index fastest) values into C order (last index fastest).
+std::vector<double> fortran_to_c(const std::vector<double>& f, const std::vector<std::size_t>& shape) {
+  const std::size_t rank = shape.size();
+  if (f.empty() || rank < 2) return f;
+  std::vector<double> c(f.size());
+  // Fortran strides of each axis; walk the C-order multi-index and track the Fortran offset.
+  std::vector<std::size_t> stride(rank), index(rank, 0);
+  std::size_t s = 1;
+  for (std::size_t a = 0; a < rank; ++a) { stride[a] = s; s *= shape[a]; }
+  std::size_t offset = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    c[k] = f[offset];
+    for (std::size_t a = rank; a-- > 0;) {
+      if (++index[a] < shape[a]) { offset += stride[a]; break; }
+      offset -= (shape[a] - 1) * stride[a];
+      index[a] = 0;
+    }
+  }
+  return c;
+}
+
+std::string read_whole_file(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw IoError("cannot open " + path.string() + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || S_ISDIR(st.st_mode)) {
+    const int err = S_ISDIR(st.st_mode) ? EISDIR : errno;
+    ::close(fd);
+    throw IoError("cannot read " + path.string() + ": " + std::strerror(err));
+  }
+  std::string bytes;
+  bytes.resize(static_cast<std::size_t>(st.st_size));
+  std::size_t got = 0;
+  while (true) {
+    if (got == bytes.size()) bytes.resize(bytes.size() + 65536);  // file grew, or st_size 0
+    const ssize_t r = ::read(fd, bytes.data() + got, bytes.size() - got);
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      throw IoError("cannot read " + path.string() + ": " + std::strerror(err));
+    }
+    if (r == 0) break;
+    got += static_cast<std::size_t>(r);
+  }
+  ::close(fd);
+  bytes.resize(got);
+  return bytes;
+}
+
+std::string header_text(const std::vector<std::size_t>& shape, StoredType type) {
+  return std::string("{'descr': '") + (type == StoredType::Float32 ? "<f4" : "<f8") +
+         "', 'fortran_order': False, 'shape': " + shape_string(shape) + ", }";
+}
+
+}  // namespace
+
+std::size_t Array::size() const noexcept {
+  std::size_t n = 1;
+  for (std::size_t d : shape) n *= d;
+  return n;
+}
+
+std::string shape_string(const std::vector<std::size_t>& shape) {
+  std::string s = "(";
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    if (i > 0) s += ", ";
+    s += std::to_string(shape[i]);
+  }
+  if (shape.size() == 1) s += ",";
+  return s + ")";
+}
+
+Array decode(std::string_view bytes, const std::string& name) {
+  if (bytes.size() < kMagicSize || bytes.substr(0, kMagicSize) != std::string_view(kMagic, kMagicSize))
+    fail(name, "not a .npy file (bad magic string)");
+  if (bytes.size() < 8) fail(name, "truncated .npy file (no version)");
+  const int major = static_cast<unsigned char>(bytes[6]);
+  if (major < 1 || major > 3)
+    fail(name, "unsupported .npy format version " + std::to_string(major) + "." +
+                   std::to_string(static_cast<unsigned char>(bytes[7])));
+  const std::size_t len_bytes = major == 1 ? 2 : 4;
+  const std::size_t prefix = 8 + len_bytes;
+  if (bytes.size() < prefix) fail(name, "truncated .npy file (no header length)");
+  const std::size_t header_len = read_le(bytes.data() + 8, len_bytes);
+  if (bytes.size() < prefix + header_len)
+    fail(name, "truncated .npy file (header of " + std::to_string(header_len) + " bytes, file has " +
+                   std::to_string(bytes.size()) + " bytes)");
+  const auto dict = HeaderParser(bytes.substr(prefix, header_len), name).parse_dict();
+
+  auto field = [&](const char* key, HeaderValue::Kind kind) -> const HeaderValue& {
+    const auto it = dict.find(key);
+    if (it == dict.end()) fail(name, std::string("malformed .npy header (no '") + key + "')");
+    if (it->second.kind != kind) fail(name, std::string("malformed .npy header ('") + key + "' has the wrong type)");
+    return it->second;
+  };
+  const HeaderValue& descr = field("descr", HeaderValue::Kind::String);
+  const HeaderValue& fortran = field("fortran_order", HeaderValue::Kind::Bool);
+  const HeaderValue& shape = field("shape", HeaderValue::Kind::Shape);
+  if (dict.size() != 3) fail(name, "malformed .npy header (keys other than descr, fortran_order, shape)");
+
+  const auto dtype = parse_dtype(descr.text);
+  if (!dtype)
+    fail(name, "unsupported dtype '" + descr.text +
+                   "' (supported: little-endian f8 f4 i8 i4 i2 i1 u8 u4 u2 u1 b1)");
+  const auto count = checked_product(shape.shape);
+  if (!count || *count > std::numeric_limits<std::size_t>::max() / dtype->itemsize)
+    fail(name, "shape " + shape_string(shape.shape) + " is too large");
+  const std::size_t data_bytes = *count * dtype->itemsize;
+  const std::size_t have = bytes.size() - prefix - header_len;
+  if (have < data_bytes)
+    fail(name, "truncated .npy file (shape " + shape_string(shape.shape) + " of '" + descr.text + "' needs " +
+                   std::to_string(data_bytes) + " data bytes, file has " + std::to_string(have) + ")");
+  if (have > data_bytes)
+    fail(name, "corrupt .npy file (" + std::to_string(have - data_bytes) + " bytes after the data of shape " +
+                   shape_string(shape.shape) + ")");
+
+  Array out;
+  out.shape = shape.shape;
+  out.data.resize(*count);
+  const char* p = bytes.data() + prefix + header_len;
+  if (dtype->kind == Kind::F8) {
+    if (*count > 0) std::memcpy(out.data.data(), p, data_bytes);
+  } else {
+    for (std::size_t k = 0; k < *count; ++k) out.data[k] = read_element(dtype->kind, p + k * dtype->itemsize);
+  }
+  if (fortran.flag) out.data = fortran_to_c(out.data, out.shape);
+  return out;
+}
+
+std::string encode(const Array& array, StoredType type) {
+  const auto count = checked_product(array.shape);
+  if (!count || *count != array.data.size())
+    throw InvalidArgument("npy::encode: data has " + std::to_string(array.data.size()) +
+                          " values, shape " + shape_string(array.shape) + " needs " +
+                          (count ? std::to_string(*count) : std::string("too many")));
+  std::string header = header_text(array.shape, type);
+  // Version 1.0 stores the header length in 2 bytes; longer headers need version 2.0.
+  std::size_t prefix = 10;
+  std::size_t total = prefix + header.size() + 1;  // + the closing '\n'
+  std::size_t padded = (total + kAlignment - 1) / kAlignment * kAlignment;
+  int major = 1;
+  if (padded - prefix > 0xffff) {
+    major = 2;
+    prefix = 12;
+    total = prefix + header.size() + 1;
+    padded = (total + kAlignment - 1) / kAlignment * kAlignment;
+  }
+  header.append(padded - total, ' ');
+  header.push_back('\n');
+  const std::size_t header_len = header.size();
+
+  const std::size_t itemsize = type == StoredType::Float32 ? 4 : 8;
+  std::string out;
+  out.reserve(padded + *count * itemsize);
+  out.append(kMagic, kMagicSize);
+  out.push_back(static_cast<char>(major));
+  out.push_back('\0');
+  for (std::size_t i = 0; i < prefix - 8; ++i) out.push_back(static_cast<char>((header_len >> (8 * i)) & 0xff));
+  out += header;
+  const std::size_t start = out.size();
+  out.resize(start + *count * itemsize);
+  if (type == StoredType::Float64) {
+    if (*count > 0) std::memcpy(out.data() + start, array.data.data(), *count * 8);
+  } else {
+    for (std::size_t k = 0; k < *count; ++k) {
+      const float f = static_cast<float>(array.data[k]);
+      std::memcpy(out.data() + start + 4 * k, &f, 4);
+    }
+  }
+  return out;
+}
+
+Array load(const std::filesystem::path& path) { return decode(read_whole_file(path), path.string()); }
+
+MatrixXd to_matrix(const Array& array, const std::string& name) {
+  if (array.shape.size() > 2)
+    fail(name, "expected a 1-D or 2-D array, got shape " + shape_string(array.shape));
+  const Index rows = array.shape.empty() ? 1 : static_cast<Index>(array.shape[0]);
+  const Index cols = array.shape.size() == 2 ? static_cast<Index>(array.shape[1]) : 1;
+  // C order is row-major: map it as such and let Eigen copy into column-major.
+  return Eigen::Map<const RowMajorMatrixX<double>>(array.data.data(), rows, cols);
+}
+
+Array from_matrix(const Eigen::Ref<const MatrixXd>& m) {
+  Array a;
+  a.shape = {static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())};
+  a.data.resize(static_cast<std::size_t>(m.size()));
+  Eigen::Map<RowMajorMatrixX<double>>(a.data.data(), m.rows(), m.cols()) = m;
+  return a;
+}
+
+MatrixXd load_matrix(const std::filesystem::path& path) { return to_matrix(load(path), path.string()); }
+
+void save(const std::filesystem::path& path, const Array& array, StoredType type) {
+  write_file_atomically(path, encode(array, type));
+}
+
+void save(const std::filesystem::path& path, const Array& array) { save(path, array, StoredType::Float64); }
+
+void save_matrix(const std::filesystem::path& path, const Eigen::Ref<const MatrixXd>& m) {
+  save(path, from_matrix(m));
+}
+
+void save_vector(const std::filesystem::path& path, const Eigen::Ref<const VectorXd>& v) {
+  Array a;
+  a.shape = {static_cast<std::size_t>(v.size())};
+  a.data.assign(v.data(), v.data() + v.size());
+  save(path, a);
+}
+
+void require_finite(const Array& array, const std::string& what) {
+  for (std::size_t k = 0; k < array.data.size(); ++k) {
+    if (std::isfinite(array.data[k])) continue;
+    // Name the element by its multi-index, e.g. [3, 1], so the user can find it.
+    std::vector<std::size_t> index(array.shape.size());
+    std::size_t rest = k;
+    for (std::size_t a = array.shape.size(); a-- > 0;) {
+      index[a] = rest % array.shape[a];
+      rest /= array.shape[a];
+    }
+    std::ostringstream msg;
+    msg << what << ": non-finite value " << array.data[k] << " at index [";
+    for (std::size_t a = 0; a < index.size(); ++a) msg << (a ? ", " : "") << index[a];
+    msg << "] of an array of shape " << shape_string(array.shape);
+    throw InvalidArgument(msg.str());
+  }
+}
+
+}  // namespace rcnav::npy
