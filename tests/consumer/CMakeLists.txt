@@ -1,1 +1,21 @@
-# Consumer test: added with the install step.
+# The "link the library" promise, tested: install this build into a scratch prefix, then
+# configure, build and run a tiny outside project against it with find_package(rcnav CONFIG).
+set(_prefix ${CMAKE_CURRENT_BINARY_DIR}/prefix)
+set(_app_build ${CMAKE_CURRENT_BINARY_DIR}/app-build)
+set(_flags "")
+if(RCNAV_SANITIZE)
+  set(_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+endif()
+add_test(NAME consumer/install_and_link
+  COMMAND ${CMAKE_COMMAND}
+    -DRCNAV_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DPREFIX=${_prefix}
+    -DAPP_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/app
+    -DAPP_BUILD=${_app_build}
+    -DCONFIG=$<CONFIG>
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    "-DEXTRA_FLAGS=${_flags}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+set_tests_properties(consumer/install_and_link PROPERTIES TIMEOUT 900
+  PASS_REGULAR_EXPRESSION "consumer: ok")

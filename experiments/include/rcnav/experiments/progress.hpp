@@ -1,0 +1,31 @@
+#pragma once
+// Progress of long work: a bar with ETA on a terminal, plain periodic lines otherwise.
+// Thread-safe: tasks running in parallel call advance().
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+namespace rcnav::experiments {
+
+class Progress {
+ public:
+  // total = number of units of work; label printed in front ("ch3.recna").
+  Progress(std::string label, std::int64_t total, bool quiet = false);
+  ~Progress();
+  void advance(std::int64_t units = 1);
+  void set_total(std::int64_t total);
+  void finish();
+
+ private:
+  void print(bool final);
+  std::string label_;
+  std::atomic<std::int64_t> done_{0};
+  std::atomic<std::int64_t> total_;
+  bool quiet_, tty_, finished_ = false;
+  std::chrono::steady_clock::time_point start_, last_print_;
+  std::mutex mutex_;
+};
+
+}  // namespace rcnav::experiments

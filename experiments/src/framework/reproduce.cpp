@@ -1,0 +1,91 @@
+#include "rcnav/experiments/reproduce.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "rcnav/engine/version.hpp"
+#include "rcnav/experiments/registry.hpp"
+#include "rcnav/kernels/atomic_file.hpp"
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/threading.hpp"
+
+namespace rcnav::experiments {
+
+namespace {
+
+bool selected(const std::string& id, const std::vector<std::string>& only) {
+  if (only.empty()) return true;
+  for (const auto& f : only)
+    if (id == f || id.rfind(f + ".", 0) == 0) return true;
+  return false;
+}
+
+}  // namespace
+
+std::string report_markdown(const std::vector<RunSummary>& runs, Protocol protocol, double total_seconds) {
+  std::string md = "# rcnav reproduction report\n\n";
+  md += fmt::format(
+      "rcnav {} — protocol **{}** ({}). {} experiments, total wall time {:.1f} s on {} threads.\n\n",
+      version(), to_string(protocol),
+      protocol == Protocol::Quick ? "fewer reservoirs and shorter data than the thesis; run `rcnav reproduce --full` for the thesis's protocol"
+                                  : "the thesis's protocol: reservoirs, runs, folds and data lengths as in its tables",
+      runs.size(), total_seconds, thread_count());
+  md += "Every rcnav number below is computed by this run. The thesis's values come from the experiment "
+        "configs (experiments/configs/), printed beside ours with the difference. Rows marked "
+        "**differs** are outside the thesis's spread (or 5 points for percentages without one); the "
+        "note says the likely reason. Worlds, teachers and robots are rcnav's own re-creations "
+        "(the thesis shows its maps only as figures), see docs/sims.md.\n\n";
+  md += "| experiment | wall time (s) | peak memory (MB) | rows | claims passed |\n|---|---|---|---|---|\n";
+  for (const auto& r : runs) {
+    int passed = 0;
+    for (const auto& c : r.result.claims) passed += c.passed;
+    md += fmt::format("| [{}](#{}) | {:.1f} | {:.0f} | {} | {}/{} |\n", r.id, r.id, r.wall_seconds,
+                      r.peak_rss_mb, r.result.rows.size(), passed, r.result.claims.size());
+  }
+  for (const auto& r : runs) {
+    md += fmt::format("\n## {}\n\n", r.id);
+    md += to_markdown_table(r.result.rows);
+    if (!r.result.claims.empty()) {
+      md += "\n| thesis claim | verdict | evidence |\n|---|---|---|\n";
+      for (const auto& c : r.result.claims)
+        md += fmt::format("| {} | {} | {} |\n", c.text, c.passed ? "PASS" : "FAIL", c.evidence);
+    }
+    for (const auto& f : r.result.figures)
+      md += fmt::format("\n![{}]({}/{})\n*{}*\n", f.caption, r.id, f.file, f.caption);
+  }
+  return md;
+}
+
+std::vector<RunSummary> reproduce(const ReproduceOptions& options) {
+  register_builtin_experiments();
+  std::vector<std::shared_ptr<const Experiment>> chosen;
+  for (const auto& e : registered_experiments())
+    if (selected(e->id(), options.only)) chosen.push_back(e);
+  if (chosen.empty())
+    throw InvalidArgument(fmt::format("--only {}: selects no implemented experiment (see `rcnav list`)",
+                                      fmt::join(options.only, ",")));
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<RunSummary> runs;
+  std::string csv = csv_header() + "\n";
+  nlohmann::json report = nlohmann::json::array();
+  for (const auto& e : chosen) {
+    RunOptions run = options.run;
+    run.out_dir = options.run.out_dir / e->id();
+    if (!run.quiet) fmt::print(stderr, "== {} ({})\n", e->id(), e->measures());
+    runs.push_back(run_experiment(*e, run));
+    if (!run.quiet)
+      fmt::print(stderr, "   done in {:.1f} s, peak {:.0f} MB\n", runs.back().wall_seconds, runs.back().peak_rss_mb);
+    for (const auto& r : runs.back().result.rows) csv += to_csv_line(r) + "\n";
+    report.push_back({{"experiment", e->id()}, {"wall_seconds", runs.back().wall_seconds},
+                      {"peak_rss_mb", runs.back().peak_rss_mb}, {"result", to_json(runs.back().result)}});
+    // Rewrite the combined files after each experiment: an interrupted run keeps what finished.
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_file_atomically(options.run.out_dir / "table.csv", csv);
+    write_file_atomically(options.run.out_dir / "report.json", report.dump(2) + "\n");
+    write_file_atomically(options.run.out_dir / "REPORT.md", report_markdown(runs, options.run.protocol, total));
+  }
+  return runs;
+}
+
+}  // namespace rcnav::experiments

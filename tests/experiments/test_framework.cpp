@@ -1,0 +1,233 @@
+// The experiment framework: configs and overrides, result files, sweeps (resume, shards, merge).
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rcnav/experiments/config.hpp"
+#include "rcnav/experiments/registry.hpp"
+#include "rcnav/experiments/reproduce.hpp"
+#include "rcnav/experiments/runner.hpp"
+#include "rcnav/experiments/sweep.hpp"
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/random.hpp"
+#include "rcnav/kernels/threading.hpp"
+
+using namespace rcnav::experiments;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A toy experiment: the "metric" is a seeded random draw scaled by config values, so every
+// number is a function of (config, seed) alone.
+class ToyExperiment : public Experiment {
+ public:
+  std::string id() const override { return "test.toy"; }
+  int chapter() const override { return 9; }
+  std::string measures() const override { return "a seeded toy number"; }
+  std::string default_config() const override {
+    return R"(
+[model]
+scale = 2.0
+size = 10
+name = "plain"
+[protocol]
+reservoirs = 4
+[thesis]
+value = 1.0
+[quick]
+protocol.reservoirs = 2
+)";
+  }
+  ExperimentResult run(const RunContext& c) const override {
+    const int n = c.reservoirs > 0 ? c.reservoirs : static_cast<int>(c.config.integer("protocol.reservoirs"));
+    double s = 0, s2 = 0;
+    for (int r = 0; r < n; ++r) {
+      rcnav::Rng rng(rcnav::derive_seed(c.seed, {static_cast<std::uint64_t>(r)}));
+      const double v = c.config.number("model.scale") * rng.uniform() + static_cast<double>(c.config.integer("model.size"));
+      s += v, s2 += v * v;
+    }
+    ExperimentResult out;
+    ResultRow row;
+    row.metric = "toy value";
+    row.unit = "u";
+    row.thesis = c.config.number("thesis.value");
+    row.rcnav_mean = s / n;
+    row.rcnav_std = std::sqrt(std::max(0.0, s2 / n - row.rcnav_mean * row.rcnav_mean));
+    row.n = n;
+    out.rows.push_back(row);
+    out.claims.push_back({"value exceeds size", row.rcnav_mean > c.config.integer("model.size"), ""});
+    return out;
+  }
+};
+
+fs::path fresh_dir(const std::string& name) {
+  auto d = fs::temp_directory_path() / ("rcnav_test_framework_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("config overrides change known keys and reject unknown ones", "[config]") {
+  ToyExperiment toy;
+  auto c = make_config(toy, Protocol::Full, {"model.scale=3.5", "model.size=7", "model.name=fancy"});
+  REQUIRE(c.number("model.scale") == 3.5);
+  REQUIRE(c.integer("model.size") == 7);
+  REQUIRE(c.string("model.name") == "fancy");
+  REQUIRE(c.integer("protocol.reservoirs") == 4);
+  // An integer may stand for a float; the stored value is then a float.
+  auto c2 = make_config(toy, Protocol::Full, {"model.scale=3"});
+  REQUIRE(c2.number("model.scale") == 3.0);
+
+  REQUIRE_THROWS_WITH(make_config(toy, Protocol::Full, {"model.sise=3"}),
+                      Catch::Contains("unknown parameter 'model.sise'"));
+  REQUIRE_THROWS_WITH(make_config(toy, Protocol::Full, {"model.size=abc"}),
+                      Catch::Contains("model.size=abc") && Catch::Contains("integer"));
+  REQUIRE_THROWS_AS(make_config(toy, Protocol::Full, {"noequals"}), rcnav::InvalidArgument);
+  REQUIRE_THROWS_WITH(c.number_in("model.scale", 0.0, 1.0), Catch::Contains("outside [0, 1]"));
+}
+
+TEST_CASE("the quick protocol applies the [quick] table", "[config]") {
+  ToyExperiment toy;
+  REQUIRE(make_config(toy, Protocol::Quick, {}).integer("protocol.reservoirs") == 2);
+  REQUIRE(make_config(toy, Protocol::Full, {}).integer("protocol.reservoirs") == 4);
+  // Command-line overrides win over the protocol.
+  REQUIRE(make_config(toy, Protocol::Quick, {"protocol.reservoirs=9"}).integer("protocol.reservoirs") == 9);
+}
+
+TEST_CASE("a malformed config names the file and line", "[config]") {
+  REQUIRE_THROWS_WITH(Config::parse("a = 1\nb = = 2\n", "bad.toml"), Catch::StartsWith("bad.toml:2:"));
+}
+
+TEST_CASE("run_experiment writes results.json, table.csv and table.md", "[runner]") {
+  ToyExperiment toy;
+  RunOptions o;
+  o.protocol = Protocol::Full;
+  o.out_dir = fresh_dir("run");
+  o.quiet = true;
+  const auto s = run_experiment(toy, o);
+  REQUIRE(s.result.rows.size() == 1);
+  REQUIRE(s.result.rows[0].n == 4);
+  REQUIRE(fs::exists(o.out_dir / "results.json"));
+  const auto csv = slurp(o.out_dir / "table.csv");
+  REQUIRE(csv.rfind(csv_header() + "\n", 0) == 0);
+  REQUIRE(csv.find("test.toy,toy value,u,1,") != std::string::npos);
+  REQUIRE(slurp(o.out_dir / "table.md").find("PASS") != std::string::npos);
+  // The mean lies in [size, size + scale] and differs from the thesis value 1 by mean - 1.
+  const auto& row = s.result.rows[0];
+  REQUIRE(row.rcnav_mean >= 10.0);
+  REQUIRE(row.rcnav_mean <= 12.0);
+  REQUIRE(row.diff().value() == Approx(row.rcnav_mean - 1.0));
+  REQUIRE(row.differs_notably());
+  // Same seed, same numbers; another seed, other numbers.
+  REQUIRE(run_experiment(toy, o).result.rows[0].rcnav_mean == row.rcnav_mean);
+  o.seed += 1;
+  REQUIRE(run_experiment(toy, o).result.rows[0].rcnav_mean != row.rcnav_mean);
+}
+
+TEST_CASE("grid points are the Cartesian product, last axis fastest", "[sweep]") {
+  auto g = std::vector<GridAxis>{GridAxis::parse("a=1,2"), GridAxis::parse("b=[1,2],[3]")};
+  REQUIRE(g[1].values == std::vector<std::string>{"[1,2]", "[3]"});
+  const auto p = grid_points(g);
+  REQUIRE(p.size() == 4);
+  REQUIRE(p[1] == std::vector<std::string>{"a=1", "b=[3]"});
+  REQUIRE_THROWS_AS(GridAxis::parse("a="), rcnav::InvalidArgument);
+  REQUIRE_THROWS_AS(Shard::parse("3/2"), rcnav::InvalidArgument);
+  REQUIRE_THROWS_AS(Shard::parse("1/0"), rcnav::InvalidArgument);
+}
+
+TEST_CASE("a sweep resumed after an interruption equals an uninterrupted one", "[sweep]") {
+  ToyExperiment toy;
+  SweepOptions o;
+  o.run.protocol = Protocol::Full;
+  o.run.quiet = true;
+  o.grid = {GridAxis::parse("model.scale=1,2,3"), GridAxis::parse("model.size=5,6")};
+
+  o.run.out_dir = fresh_dir("sweep_full");
+  REQUIRE(run_sweep(toy, o) == 6);
+  const auto full = slurp(o.run.out_dir / "table.csv");
+  REQUIRE(std::count(full.begin(), full.end(), '\n') == 7);
+
+  // "Kill" after 2 points (and leave a torn line, as a kill mid-write would), then resume.
+  o.run.out_dir = fresh_dir("sweep_resume");
+  o.max_new_points = 2;
+  REQUIRE(run_sweep(toy, o) == 2);
+  { std::ofstream torn(o.run.out_dir / "points.jsonl", std::ios::app); torn << "{\"point\": 5, \"ro"; }
+  o.max_new_points = 0;
+  REQUIRE(run_sweep(toy, o) == 4);  // only the missing points run
+  REQUIRE(slurp(o.run.out_dir / "table.csv") == full);
+  REQUIRE(run_sweep(toy, o) == 0);  // nothing left
+
+  // A different sweep in the same folder is refused.
+  auto other = o;
+  other.grid = {GridAxis::parse("model.scale=9")};
+  REQUIRE_THROWS_WITH(run_sweep(toy, other), Catch::Contains("different sweep"));
+}
+
+TEST_CASE("shards are disjoint, cover the grid, and merge into the full table", "[sweep]") {
+  ToyExperiment toy;
+  SweepOptions o;
+  o.run.protocol = Protocol::Full;
+  o.run.quiet = true;
+  o.grid = {GridAxis::parse("model.scale=1,2,3"), GridAxis::parse("model.size=5,6,7")};
+  o.run.out_dir = fresh_dir("shard_full");
+  run_sweep(toy, o);
+  const auto full = slurp(o.run.out_dir / "table.csv");
+
+  std::vector<fs::path> dirs;
+  std::size_t total = 0;
+  for (int k = 1; k <= 3; ++k) {
+    o.shard = Shard::parse(std::to_string(k) + "/3");
+    o.run.out_dir = fresh_dir("shard_" + std::to_string(k));
+    total += run_sweep(toy, o);
+    dirs.push_back(o.run.out_dir);
+  }
+  REQUIRE(total == 9);
+  const auto merged = fresh_dir("shard_merged");
+  REQUIRE(merge_sweeps(dirs, merged) == 9);
+  REQUIRE(slurp(merged / "table.csv") == full);
+}
+
+TEST_CASE("sweep results do not depend on the thread count", "[sweep]") {
+  ToyExperiment toy;
+  SweepOptions o;
+  o.run.protocol = Protocol::Full;
+  o.run.quiet = true;
+  o.grid = {GridAxis::parse("model.scale=1,2,3,4")};
+  rcnav::set_thread_count(1);
+  o.run.out_dir = fresh_dir("threads1");
+  run_sweep(toy, o);
+  const auto one = slurp(o.run.out_dir / "table.csv");
+  rcnav::set_thread_count(2);
+  o.run.out_dir = fresh_dir("threads2");
+  run_sweep(toy, o);
+  REQUIRE(slurp(o.run.out_dir / "table.csv") == one);
+}
+
+TEST_CASE("unknown experiment IDs fail with a suggestion", "[registry]") {
+  register_builtin_experiments();
+  REQUIRE_THROWS_WITH(require_experiment("ch3.recan"), Catch::Contains("did you mean 'ch3.recna'"));
+  REQUIRE_THROWS_WITH(require_experiment("nonsense.id.xyz"), Catch::Contains("unknown experiment ID"));
+  REQUIRE(catalogue().size() >= 39);
+}
+
+TEST_CASE("the report lists every run with its rows and claim verdicts", "[reproduce]") {
+  ToyExperiment toy;
+  RunOptions o;
+  o.out_dir = fresh_dir("report");
+  o.quiet = true;
+  const auto s = run_experiment(toy, o);
+  const auto md = report_markdown({s}, Protocol::Quick, 1.0);
+  REQUIRE(md.find("protocol **quick**") != std::string::npos);
+  REQUIRE(md.find("## test.toy") != std::string::npos);
+  REQUIRE(md.find("| value exceeds size | PASS |") != std::string::npos);
+}
