@@ -1,8 +1,13 @@
-// Experiments of this chapter, in catalogue order (none implemented yet).
+// Experiments of this chapter, in catalogue order (the SINAR ones; the e-puck ones are in
+// other hands).
 #include "builtin_factories.hpp"
+#include "ch4/experiments.hpp"
 
 namespace rcnav::experiments {
 
-std::vector<ExperimentFactory> ch4_factories() { return {}; }
+std::vector<ExperimentFactory> ch4_factories() {
+  return {ch4::make_event_sinar, ch4::make_resample_vs_size, ch4::make_pose_s4,   ch4::make_pose_s5,
+          ch4::make_location_s6, ch4::make_location_s6mov,  ch4::make_location_s7, ch4::make_kidnap_s6};
+}
 
 }  // namespace rcnav::experiments

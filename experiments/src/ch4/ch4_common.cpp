@@ -1,0 +1,100 @@
+#include "ch4/ch4_common.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/random.hpp"
+#include "rcnav/kernels/threading.hpp"
+
+namespace rcnav::experiments::ch4 {
+
+engine::ReservoirSpec reservoir_from_config(const Config& config, std::string_view table) {
+  const toml::node* node = config.table().get(table);
+  if (node == nullptr || !node->is_table())
+    throw InvalidArgument(fmt::format("{}: missing [{}] table in the config", config.origin(), table));
+  engine::ReservoirSpec spec;
+  for (const auto& [key, value] : *node->as_table()) {
+    std::string text;
+    if (const auto* s = value.as_string()) {
+      text = s->get();
+    } else {
+      std::ostringstream os;
+      value.visit([&](auto&& v) { os << v; });
+      text = os.str();
+    }
+    try {
+      engine::set_field(spec, key.str(), text);
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(fmt::format("{}.{}: {}", table, key.str(), e.what()));
+    }
+  }
+  try {
+    spec.validate();
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(fmt::format("[{}] {}", table, e.what()));
+  }
+  return spec;
+}
+
+int reservoir_count(const RunContext& context) {
+  if (context.reservoirs > 0) return context.reservoirs;
+  return static_cast<int>(context.config.integer_in("protocol.reservoirs", 1, 100000));
+}
+
+Stat stat_of(const std::vector<double>& values) {
+  Stat s;
+  double sum = 0.0;
+  for (double v : values)
+    if (std::isfinite(v)) sum += v, ++s.n;
+  if (s.n == 0) return {NAN, NAN, 0};
+  s.mean = sum / s.n;
+  if (s.n < 2) {
+    s.std = NAN;
+    return s;
+  }
+  double ss = 0.0;
+  for (double v : values)
+    if (std::isfinite(v)) ss += (v - s.mean) * (v - s.mean);
+  s.std = std::sqrt(ss / (s.n - 1));
+  return s;
+}
+
+ResultRow make_row(const std::string& experiment, const std::string& metric, const std::string& unit,
+                   const Stat& stat, const Config& config, std::string_view thesis_key,
+                   std::string_view thesis_std_key) {
+  ResultRow row;
+  row.experiment = experiment;
+  row.metric = metric;
+  row.unit = unit;
+  row.rcnav_mean = stat.mean;
+  row.rcnav_std = stat.std;
+  row.n = stat.n;
+  if (!thesis_key.empty() && config.has(thesis_key)) row.thesis = config.number(thesis_key);
+  if (!thesis_std_key.empty() && config.has(thesis_std_key)) row.thesis_std = config.number(thesis_std_key);
+  return row;
+}
+
+void note_if_notable(ResultRow& row, const std::string& why) {
+  if (row.differs_notably()) row.note = why;
+}
+
+void for_each_reservoir(int count, Progress* progress, const std::function<void(int)>& body) {
+  if (progress != nullptr) progress->set_total(count);
+  tbb::parallel_for(0, count, [&](int r) {
+    SerialKernelScope serial;
+    body(r);
+    if (progress != nullptr) progress->advance();
+  });
+}
+
+std::uint64_t reservoir_seed(std::uint64_t base, int r, std::uint64_t purpose) {
+  return derive_seed(base, {static_cast<std::uint64_t>(r), purpose});
+}
+
+std::string fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digits); }
+
+}  // namespace rcnav::experiments::ch4

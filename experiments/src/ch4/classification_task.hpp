@@ -1,0 +1,43 @@
+#pragma once
+// A classification dataset of chapter 4 (events, locations) and one random reservoir's run
+// on it: generate the reservoir, harvest once, train and score the folds.
+#include <string>
+#include <vector>
+
+#include "ch4/readout_fit.hpp"
+#include "rcnav/engine/reservoir_spec.hpp"
+#include "rcnav/kernels/types.hpp"
+
+namespace rcnav::experiments::ch4 {
+
+// How the +-1 one-vs-all training targets are relabelled (Sec. 2.7).
+enum class Relabel {
+  None,    // plain +-1
+  Events,  // (2.24): rows may be "no event" (all -1); used for event detection
+  Classes, // (2.23): every row has a class
+};
+Relabel parse_relabel(const std::string& text);  // "none" | "events" | "classes"
+
+struct ClassData {
+  MatrixXd inputs;          // T x n_i, original rate
+  MatrixXd eval;            // T x n_o, +-1 one-vs-all
+  MatrixXd train;           // T x n_o, relabelled training targets (original rate)
+  std::vector<int> labels;  // class label value of each output column
+};
+
+// Builds the targets from per-step class indices (-1 = no class). Relabelling needs every
+// class to occur: otherwise InvalidArgument naming the label and suggesting longer data.
+ClassData make_class_data(MatrixXd inputs, const std::vector<int>& class_index, std::vector<int> labels,
+                          Relabel relabel);
+
+// Generates the reservoir of `spec` (its seed set by the caller), harvests the inputs once,
+// downsamples the training targets with the spec's rule, and scores folds first..folds-1.
+ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, const ClassData& data, int folds,
+                                         int first_fold);
+
+// Predicted label value per step from +-1 outputs (0 where no output wins).
+std::vector<int> predicted_labels(const MatrixXd& outputs, const std::vector<int>& labels);
+// True label value per step of a row range of the eval targets.
+std::vector<int> true_labels(const MatrixXd& eval, const std::vector<int>& labels, Index begin, Index end);
+
+}  // namespace rcnav::experiments::ch4

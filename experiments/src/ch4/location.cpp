@@ -1,0 +1,127 @@
+// ch4.loc.S6, ch4.loc.S6mov, ch4.loc.S7: location detection (Fig. 4.6(b), Table 4.5 SINAR
+// column), the SINAR rows of Table 4.7 with and without the leak rate, and the occupancy grids
+// of Fig. 4.12. One recorded run per experiment; per random reservoir, the same random weights
+// are run once with leak alpha = 1 ("no": resampling only) and once with the configured leak.
+// Split (unspecified in the thesis): contiguous k blocks, the last one held out for testing
+// (protocol.cross_validate = true scores every block instead).
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "ch4/ch4_common.hpp"
+#include "ch4/classification_task.hpp"
+#include "ch4/experiments.hpp"
+#include "ch4/figures.hpp"
+#include "ch4/sinar_data.hpp"
+#include "rcnav/experiments/configs.hpp"
+#include "rcnav/kernels/random.hpp"
+
+namespace rcnav::experiments::ch4 {
+namespace {
+
+class LocationExperiment final : public Experiment {
+ public:
+  LocationExperiment(std::string id, std::string env, std::string measures)
+      : id_(std::move(id)), env_(std::move(env)), measures_(std::move(measures)) {}
+  std::string id() const override { return id_; }
+  int chapter() const override { return 4; }
+  std::string measures() const override { return measures_; }
+  std::string default_config() const override { return std::string(embedded_config(id_)); }
+
+  ExperimentResult run(const RunContext& c) const override {
+    const Config& cfg = c.config;
+    const auto leak_spec = reservoir_from_config(cfg);
+    auto plain_spec = leak_spec;
+    plain_spec.leak = 1.0;
+    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 1, 1000));
+    const int first_fold = cfg.boolean("protocol.cross_validate") ? 0 : folds - 1;
+    const int n = reservoir_count(c);
+    const auto geometry = load_geometry(cfg);
+    const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
+    const auto rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id_), 1}), steps);
+    const auto labels = location_labels(geometry->spec());
+    const ClassData data =
+        make_class_data(sensor_inputs(rec, cfg.boolean("data.turn_input"), robot_from_config(cfg).max_turn_deg),
+                        class_indices(rec.location(), labels), labels, parse_relabel(cfg.string("targets.relabel")));
+
+    std::vector<ClassificationOutcome> leak(static_cast<std::size_t>(n)), plain(static_cast<std::size_t>(n));
+    for_each_reservoir(2 * n, c.progress, [&](int task) {
+      const int r = task / 2;
+      auto spec = task % 2 == 0 ? plain_spec : leak_spec;
+      spec.seed = reservoir_seed(c.seed, r);
+      auto& slot = task % 2 == 0 ? plain : leak;
+      slot[static_cast<std::size_t>(r)] = run_classification(spec, data, folds, first_fold);
+    });
+
+    ExperimentResult res;
+    const std::string why = "our " + env_ + " map (layout, location centres) and explorer are re-creations of "
+                            "figures the thesis does not publish";
+    auto add_rows = [&](const std::vector<ClassificationOutcome>& o, const std::string& tag, const std::string& key) {
+      std::vector<double> train, test;
+      for (const auto& x : o) train.push_back(x.train_cr), test.push_back(x.test_cr);
+      auto row = make_row(id_, "train CR (" + tag + ")", "%", stat_of(train), cfg, "thesis.train_cr_" + key);
+      note_if_notable(row, why);
+      res.rows.push_back(row);
+      row = make_row(id_, "test CR (" + tag + ")", "%", stat_of(test), cfg, "thesis.test_cr_" + key,
+                     "thesis.test_std_" + key);
+      note_if_notable(row, why);
+      res.rows.push_back(row);
+      return stat_of(test);
+    };
+    const Stat no = add_rows(plain, "leak no", "noleak");
+    const Stat yes = add_rows(leak, fmt::format("leak yes(1), alpha = {}", leak_spec.leak), "leak");
+    auto single = make_row(id_, fmt::format("single-run test CR (Fig. 4.12, leak {})", leak_spec.leak), "%",
+                           {leak[0].test_cr, NAN, 1}, cfg, "thesis.single_run_cr");
+    note_if_notable(single, why);
+    res.rows.push_back(single);
+    res.claims.push_back({"leak rates help location detection (" + env_ + ")", yes.mean > no.mean,
+                          fmt::format("test CR {:.1f} % with alpha = {} vs {:.1f} % with alpha = 1 ({} reservoirs)",
+                                      yes.mean, leak_spec.leak, no.mean, yes.n)});
+
+    // Fig. 4.12: occupancy grid on the test rows of the last fold, reservoir 0 with leak.
+    const auto& f = leak[0].folds.back();
+    const auto truth = true_labels(data.eval, labels, 0, data.eval.rows());
+    std::vector<int> pred(truth.size(), 0);
+    const auto tp = predicted_labels(leak[0].last_outputs, labels);
+    for (std::size_t t = 0; t < tp.size(); ++t) pred[static_cast<std::size_t>(f.test.begin) + t] = tp[t];
+    const std::string file = "fig4_12_occupancy_" + env_ + ".svg";
+    occupancy_plot(fmt::format("Fig. 4.12: location detection in {} (test, {:.1f} %)", env_, leak[0].test_cr),
+                   geometry->spec(), rec, truth, pred, static_cast<std::size_t>(f.test.begin),
+                   static_cast<std::size_t>(f.test.end), leak_spec.downsample / 2 > 0 ? leak_spec.downsample / 2 : 1)
+        .save((c.out_dir / file).string());
+    res.figures.push_back({file, "Fig. 4.12: true path (grey), predicted location centres (black; red = wrong)"});
+
+    std::vector<int> visited;
+    std::vector<bool> seen(labels.size(), false);
+    for (int l : rec.location()) {
+      const auto idx = class_indices({l}, labels)[0];
+      if (idx >= 0 && !seen[static_cast<std::size_t>(idx)]) seen[static_cast<std::size_t>(idx)] = true, visited.push_back(l);
+    }
+    res.details = {{"steps", steps},
+                   {"locations", labels.size()},
+                   {"locations_visited", visited.size()},
+                   {"collisions", rec.collisions()},
+                   {"captures", rec.captures()}};
+    return res;
+  }
+
+ private:
+  std::string id_, env_, measures_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Experiment> make_location_s6() {
+  return std::make_shared<LocationExperiment>("ch4.loc.S6", "S6",
+                                              "location detection, 64 locations in S6, with/without leak (Table 4.7)");
+}
+std::shared_ptr<const Experiment> make_location_s6mov() {
+  return std::make_shared<LocationExperiment>("ch4.loc.S6mov", "S6mov",
+                                              "location detection in S6 with 11 moving obstacles (Table 4.7)");
+}
+std::shared_ptr<const Experiment> make_location_s7() {
+  return std::make_shared<LocationExperiment>("ch4.loc.S7", "S7",
+                                              "location detection, 29 locations in the symmetric S7 (Table 4.7)");
+}
+
+}  // namespace rcnav::experiments::ch4

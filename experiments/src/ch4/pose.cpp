@@ -1,0 +1,148 @@
+// ch4.pose.S4 and ch4.pose.S5: pose (x, y, heading) regression with output feedback
+// (Fig. 4.6(a), Table 4.4). Training: teacher forcing and state noise (variance 0.001, 2.20)
+// plus ridge; test: the reservoir continues from the last training state and feeds back its
+// own predictions (free run). NMSE (2.25) of the test set at the reservoir rate, averaged over
+// the 3 outputs, per random reservoir.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "ch4/ch4_common.hpp"
+#include "ch4/experiments.hpp"
+#include "ch4/readout_fit.hpp"
+#include "ch4/sinar_data.hpp"
+#include "rcnav/engine/esn.hpp"
+#include "rcnav/engine/metrics.hpp"
+#include "rcnav/experiments/configs.hpp"
+#include "rcnav/experiments/svg_plot.hpp"
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/random.hpp"
+#include "rcnav/kernels/resample.hpp"
+
+namespace rcnav::experiments::ch4 {
+namespace {
+
+struct PoseRun {
+  VectorXd nmse;        // per output
+  double mean_nmse = NAN;
+  MatrixXd prediction;  // test rows x 3 (reservoir rate)
+};
+
+class PoseExperiment final : public Experiment {
+ public:
+  PoseExperiment(std::string id, std::string env) : id_(std::move(id)), env_(std::move(env)) {}
+  std::string id() const override { return id_; }
+  int chapter() const override { return 4; }
+  std::string measures() const override {
+    return "pose (x, y, heading) regression with output feedback in " + env_ + " (NMSE)";
+  }
+  std::string default_config() const override { return std::string(embedded_config(id_)); }
+
+  ExperimentResult run(const RunContext& c) const override {
+    const Config& cfg = c.config;
+    const auto spec0 = reservoir_from_config(cfg);
+    if (!spec0.feedback) throw InvalidArgument("reservoir.feedback: pose estimation needs output feedback (true)");
+    if (!spec0.readout_state) throw InvalidArgument("reservoir.readout_state: must be true");
+    const Index n_train = cfg.integer_in("protocol.train_samples", 1, 100'000'000);
+    const Index n_test = cfg.integer_in("protocol.test_samples", 1, 100'000'000);
+    if (n_train <= spec0.warmup)
+      throw InvalidArgument(fmt::format("protocol.train_samples: {} must exceed reservoir.warmup ({})", n_train,
+                                        spec0.warmup));
+    const int n = reservoir_count(c);
+    const int dt = spec0.downsample;
+    const auto geometry = load_geometry(cfg);
+    const std::int64_t steps = (n_train + n_test) * dt;
+    const auto rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id_), 1}), steps);
+    const auto& map = geometry->spec();
+
+    // Inputs resampled like Matlab's resample; pose targets decimated (a filtered heading
+    // would smear its wrap-around jump), or resampled when targets.downsample = "resample".
+    const MatrixXd u = engine::downsample(spec0, sensor_inputs(rec, false, 1.0)).topRows(n_train + n_test);
+    const MatrixXd pose = pose_targets(rec, map.width, map.height, cfg.number("targets.heading_cut_deg"));
+    const std::string mode = cfg.string("targets.downsample");
+    if (mode != "decimate" && mode != "resample")
+      throw InvalidArgument("targets.downsample: '" + mode + "' is not decimate or resample");
+    const MatrixXd y =
+        (mode == "decimate" ? kernels::decimate(pose, dt) : engine::downsample(spec0, pose)).topRows(n_train + n_test);
+    const MatrixXd u_train = u.topRows(n_train), y_train = y.topRows(n_train);
+    const MatrixXd u_test = u.bottomRows(n_test), y_test = y.bottomRows(n_test);
+
+    std::vector<PoseRun> runs(static_cast<std::size_t>(n));
+    for_each_reservoir(n, c.progress, [&](int r) {
+      auto spec = spec0;
+      spec.seed = reservoir_seed(c.seed, r);
+      auto esn = engine::Esn::generate(spec, u.cols(), 3);
+      engine::HarvestOptions ho;
+      ho.extended = true;
+      ho.training = true;
+      ho.inputs_downsampled = true;
+      const MatrixXd z = engine::harvest(esn, u_train, y_train, ho);
+      kernels::GramAccumulator gram(z.cols(), 3);
+      gram.add(z.middleRows(spec.warmup, n_train - spec.warmup), y_train.middleRows(spec.warmup, n_train - spec.warmup));
+      esn.set_readout(solve_readout_from(esn, gram));
+      engine::EsnRunner runner(esn, 1);
+      runner.set_state(z.row(n_train - 1).head(esn.size()).transpose(), y_train.row(n_train - 1).transpose());
+      PoseRun out;
+      out.prediction.resize(n_test, 3);
+      for (Index t = 0; t < n_test; ++t) out.prediction.row(t) = runner.step(u_test.row(t).transpose()).col(0).transpose();
+      out.nmse = engine::nmse(out.prediction, y_test);
+      out.mean_nmse = out.nmse.mean();
+      runs[static_cast<std::size_t>(r)] = std::move(out);
+    });
+
+    ExperimentResult res;
+    std::vector<double> mean, px, py, ph;
+    for (const auto& p : runs) {
+      mean.push_back(p.mean_nmse);
+      px.push_back(p.nmse(0));
+      py.push_back(p.nmse(1));
+      ph.push_back(p.nmse(2));
+    }
+    auto row = make_row(id_, "test NMSE (mean of x, y, heading)", "NMSE", stat_of(mean), cfg, "thesis.test_nmse",
+                        "thesis.test_nmse_std");
+    note_if_notable(row, "our " + env_ + " map and explorer are re-creations; the thesis's pose normalisation "
+                         "and heading wrap-around are unspecified");
+    res.rows.push_back(row);
+    res.rows.push_back(make_row(id_, "test NMSE x", "NMSE", stat_of(px), cfg, ""));
+    res.rows.push_back(make_row(id_, "test NMSE y", "NMSE", stat_of(py), cfg, ""));
+    res.rows.push_back(make_row(id_, "test NMSE heading", "NMSE", stat_of(ph), cfg, ""));
+
+    // Fig. 4.11: desired (light) vs predicted (dark) pose on the test set, reservoir 0.
+    SvgPlot plot(fmt::format("Fig. 4.11: pose estimation in {} (test, reservoir 0)", env_), "test sample",
+                 "normalised pose");
+    const char* names[3] = {"x", "y", "heading"};
+    const char* light[3] = {"#9ecae1", "#a1d99b", "#fdae6b"};
+    const char* dark[3] = {"#08519c", "#006d2c", "#a63603"};
+    for (int k = 0; k < 3; ++k) {
+      Series want{std::string("desired ") + names[k], {}, {}, light[k], false};
+      Series got{std::string("RC ") + names[k], {}, {}, dark[k], false};
+      for (Index t = 0; t < n_test; ++t) {
+        want.x.push_back(static_cast<double>(t));
+        want.y.push_back(y_test(t, k));
+        got.x.push_back(static_cast<double>(t));
+        got.y.push_back(runs[0].prediction(t, k));
+      }
+      plot.add(std::move(want)).add(std::move(got));
+    }
+    const std::string file = "fig4_11_pose_" + env_ + ".svg";
+    plot.save((c.out_dir / file).string());
+    res.figures.push_back({file, "Fig. 4.11: desired vs RC pose on the test set in " + env_});
+    res.details = {{"steps", steps},
+                   {"train_samples", n_train},
+                   {"test_samples", n_test},
+                   {"captures", rec.captures()},
+                   {"collisions", rec.collisions()},
+                   {"test_nmse_per_reservoir", mean}};
+    return res;
+  }
+
+ private:
+  std::string id_, env_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Experiment> make_pose_s4() { return std::make_shared<PoseExperiment>("ch4.pose.S4", "S4"); }
+std::shared_ptr<const Experiment> make_pose_s5() { return std::make_shared<PoseExperiment>("ch4.pose.S5", "S5"); }
+
+}  // namespace rcnav::experiments::ch4

@@ -1,0 +1,114 @@
+// ch4.resample-vs-size: test CR of the SINAR event task (ch4.event.sinar) against the
+// downsampling rate d_t and the reservoir size n_r, the grid of Fig. 4.5 run on S3 while the
+// e-puck world E1 does not exist. One dataset for the whole grid; reservoir r of size n uses
+// the same seed at every d_t, so curves compare the same random reservoirs.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "ch4/ch4_common.hpp"
+#include "ch4/classification_task.hpp"
+#include "ch4/experiments.hpp"
+#include "ch4/sinar_data.hpp"
+#include "rcnav/experiments/configs.hpp"
+#include "rcnav/experiments/svg_plot.hpp"
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/random.hpp"
+
+namespace rcnav::experiments::ch4 {
+namespace {
+
+class ResampleVsSize final : public Experiment {
+ public:
+  std::string id() const override { return "ch4.resample-vs-size"; }
+  int chapter() const override { return 4; }
+  std::string measures() const override {
+    return "d_t vs reservoir size grid on the SINAR event task (Fig. 4.5 stand-in)";
+  }
+  std::string default_config() const override { return std::string(embedded_config(id())); }
+
+  ExperimentResult run(const RunContext& c) const override {
+    const Config& cfg = c.config;
+    const auto spec0 = reservoir_from_config(cfg);
+    const auto dts = cfg.integers("grid.downsample");
+    const auto sizes = cfg.integers("grid.size");
+    if (dts.empty() || sizes.empty()) throw InvalidArgument("grid.downsample and grid.size must not be empty");
+    for (auto d : dts)
+      if (d < 1) throw InvalidArgument(fmt::format("grid.downsample: {} must be >= 1", d));
+    for (auto s : sizes)
+      if (s < 1) throw InvalidArgument(fmt::format("grid.size: {} must be >= 1", s));
+    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 1, 1000));
+    const int n = reservoir_count(c);
+    const auto geometry = load_geometry(cfg);
+    const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
+    const auto rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id()), 1}), steps);
+    const auto labels = event_labels(geometry->spec());
+    const ClassData data =
+        make_class_data(sensor_inputs(rec, cfg.boolean("data.turn_input"), robot_from_config(cfg).max_turn_deg),
+                        class_indices(rec.event(), labels), labels, parse_relabel(cfg.string("targets.relabel")));
+
+    const std::size_t nd = dts.size(), ns = sizes.size();
+    const int tasks = static_cast<int>(nd * ns) * n;
+    std::vector<double> cr(static_cast<std::size_t>(tasks), NAN);
+    for_each_reservoir(tasks, c.progress, [&](int task) {
+      const int r = task % n;
+      const std::size_t point = static_cast<std::size_t>(task / n);
+      const std::size_t si = point / nd, di = point % nd;
+      auto spec = spec0;
+      spec.size = sizes[si];
+      spec.downsample = static_cast<int>(dts[di]);
+      spec.warmup = std::max<Index>(1, spec0.warmup * spec0.downsample / spec.downsample);  // same time span
+      spec.seed = reservoir_seed(c.seed, r, static_cast<std::uint64_t>(sizes[si]));
+      cr[static_cast<std::size_t>(task)] = run_classification(spec, data, folds, 0).test_cr;
+    });
+
+    ExperimentResult res;
+    SvgPlot plot("Fig. 4.5 (S3 stand-in): test CR vs downsampling", "d_t", "test CR (%)");
+    nlohmann::json grid = nlohmann::json::array();
+    std::vector<std::vector<double>> mean(ns, std::vector<double>(nd, NAN));
+    for (std::size_t si = 0; si < ns; ++si) {
+      Series s{fmt::format("n_r = {}", sizes[si]), {}, {}, "", false};
+      for (std::size_t di = 0; di < nd; ++di) {
+        const auto begin = cr.begin() + static_cast<long>((si * nd + di) * static_cast<std::size_t>(n));
+        const Stat st = stat_of(std::vector<double>(begin, begin + n));
+        mean[si][di] = st.mean;
+        res.rows.push_back(make_row(id(), fmt::format("test CR, d_t = {}, n_r = {}", dts[di], sizes[si]), "%", st,
+                                    cfg, ""));
+        s.x.push_back(static_cast<double>(dts[di]));
+        s.y.push_back(st.mean);
+        grid.push_back({{"downsample", dts[di]}, {"size", sizes[si]}, {"test_cr", st.mean}, {"std", st.std}});
+      }
+      plot.add(std::move(s));
+    }
+    plot.save((c.out_dir / "fig4_5_resample_vs_size.svg").string());
+    res.figures.push_back({"fig4_5_resample_vs_size.svg", "Fig. 4.5 stand-in: mean test CR vs d_t per n_r (S3 events)"});
+
+    // Claims of Sec. 4.3.3 (made there for the e-puck; checked here on the SINAR task).
+    auto avg = [&](std::size_t si) {
+      double s = 0;
+      for (double v : mean[si]) s += v;
+      return s / static_cast<double>(nd);
+    };
+    const std::size_t small = static_cast<std::size_t>(std::min_element(sizes.begin(), sizes.end()) - sizes.begin());
+    const std::size_t large = static_cast<std::size_t>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+    res.claims.push_back({"larger reservoirs perform better (mean test CR over d_t)", avg(large) > avg(small),
+                          fmt::format("n_r = {}: {:.1f} %, n_r = {}: {:.1f} %", sizes[large], avg(large), sizes[small],
+                                      avg(small))});
+    const std::size_t dmax = static_cast<std::size_t>(std::max_element(dts.begin(), dts.end()) - dts.begin());
+    const auto& row = mean[large];
+    const std::size_t best = static_cast<std::size_t>(std::max_element(row.begin(), row.end()) - row.begin());
+    if (dts[dmax] > 30)
+      res.claims.push_back({"performance deteriorates for d_t beyond 30", row[dmax] < row[best],
+                            fmt::format("n_r = {}: best {:.1f} % at d_t = {}, {:.1f} % at d_t = {}", sizes[large],
+                                        row[best], dts[best], row[dmax], dts[dmax])});
+    res.details = {{"grid", grid}, {"best_downsample_largest_reservoir", dts[best]}, {"steps", steps}};
+    return res;
+  }
+};
+
+}  // namespace
+
+std::shared_ptr<const Experiment> make_resample_vs_size() { return std::make_shared<ResampleVsSize>(); }
+
+}  // namespace rcnav::experiments::ch4

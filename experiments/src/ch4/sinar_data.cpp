@@ -1,0 +1,133 @@
+#include "ch4/sinar_data.hpp"
+
+#include <filesystem>
+#include <system_error>
+
+#include "ch4/fallback_worlds.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "rcnav/engine/classification.hpp"
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/random.hpp"
+#include "rcnav/sims/events.hpp"
+#include "rcnav/sims/map.hpp"
+
+namespace rcnav::experiments::ch4 {
+
+std::shared_ptr<const sims::WorldGeometry> load_geometry(const Config& config) {
+  const std::string map = config.string("world.map");
+  const bool is_path = map.size() > 5 && map.substr(map.size() - 5) == ".toml";
+  if (is_path) return std::make_shared<const sims::WorldGeometry>(sims::load_map(map));
+  // A map shipped in sims/worlds wins; rcnav's chapter 4 stand-in only fills a gap.
+  const auto fallback = fallback_world_toml(map);
+  std::error_code ec;
+  const bool shipped = !fallback || std::filesystem::exists(sims::world_path(map), ec);
+  sims::MapSpec spec = shipped ? sims::load_world(map) : sims::parse_map(*fallback, "rcnav-ch4-standin:" + map);
+  return std::make_shared<const sims::WorldGeometry>(std::move(spec));
+}
+
+sims::sinar::RobotOptions robot_from_config(const Config& config) {
+  auto o = sims::sinar::sinar_ch4();
+  o.sensors = static_cast<int>(config.integer_in("robot.sensors", 1, 360));
+  o.noise.distance_std = config.number_in("robot.distance_noise", 0.0, 10.0);
+  o.noise.colour_std = o.noise.distance_std;
+  o.colour_sensors = false;  // chapter 4 networks see distance sensors only
+  o.radius = config.number_in("robot.radius", 1e-3, 1e6);
+  o.constant_speed = config.number_in("robot.speed", 1e-6, 1e6);
+  o.turn_noise_deg = config.number_in("robot.turn_noise_deg", 0.0, 180.0);
+  o.validate();
+  return o;
+}
+
+ExplorerOptions explorer_from_config(const Config& config) {
+  ExplorerOptions o;
+  o.safe_distance = config.number("controller.safe_distance");
+  o.avoid_gain_deg = config.number("controller.avoid_gain_deg");
+  o.target_gain = config.number("controller.target_gain");
+  o.seek_targets = config.boolean("controller.seek_targets");
+  o.wander_std_deg = config.number("controller.wander_std_deg");
+  o.wander_corr = config.number("controller.wander_corr");
+  o.validate();
+  return o;
+}
+
+sims::Recording record_run(const Config& config, const std::shared_ptr<const sims::WorldGeometry>& geometry,
+                           std::uint64_t seed, std::int64_t steps, const StepHook& hook) {
+  if (steps < 1) throw InvalidArgument("data.steps: " + std::to_string(steps) + " must be >= 1");
+  const auto robot_options = robot_from_config(config);
+  auto controller_options = explorer_from_config(config);
+  controller_options.max_turn_deg = robot_options.max_turn_deg;
+  sims::sinar::SinarSim sim(geometry, robot_options, seed);
+  ExplorerController controller(sim, controller_options);
+  controller.reset(derive_seed(seed, {7}));
+  sims::EventTracker events(geometry->spec());
+  sims::Recording rec(robot_options.sensors, 0);
+  rec.reserve(static_cast<std::size_t>(steps));
+  for (std::int64_t t = 0; t < steps; ++t) {
+    if (hook) hook(t, sim);
+    const sims::Observation& obs = sim.sense();
+    const sims::Pose pose = obs.pose;
+    sims::Labels labels;
+    labels.location = geometry->location_at(pose.position());
+    labels.room = geometry->room_at(pose.position());
+    labels.event = events.update(pose);
+    const sims::Action action = controller.act(obs);
+    const sims::StepOutcome outcome = sim.step(action, false);
+    rec.append(obs, action, sim.last_applied(), labels, outcome);
+  }
+  return rec;
+}
+
+MatrixXd sensor_inputs(const sims::Recording& rec, bool with_turn, double max_turn_deg) {
+  const Index T = static_cast<Index>(rec.size());
+  const Index n = rec.n_distance();
+  MatrixXd u(T, n + (with_turn ? 1 : 0));
+  const auto& d = rec.distance();
+  const auto& a = rec.applied();
+  for (Index t = 0; t < T; ++t) {
+    for (Index i = 0; i < n; ++i) u(t, i) = d[static_cast<std::size_t>(t * n + i)];
+    if (with_turn) u(t, n) = a[static_cast<std::size_t>(2 * t)] / max_turn_deg;
+  }
+  return u;
+}
+
+MatrixXd pose_targets(const sims::Recording& rec, double width, double height, double cut_deg) {
+  const Index T = static_cast<Index>(rec.size());
+  MatrixXd y(T, 3);
+  const double cut = cut_deg * std::numbers::pi / 180.0;
+  for (Index t = 0; t < T; ++t) {
+    const auto p = rec.pose_at(static_cast<std::size_t>(t));
+    y(t, 0) = p.x / width;
+    y(t, 1) = p.y / height;
+    y(t, 2) = (sims::wrap_angle(p.heading - cut) + std::numbers::pi) / (2.0 * std::numbers::pi);
+  }
+  return y;
+}
+
+std::vector<int> class_indices(const std::vector<int>& labels, const std::vector<int>& classes) {
+  std::vector<int> out(labels.size(), engine::kNoClass);
+  for (std::size_t t = 0; t < labels.size(); ++t) {
+    const auto it = std::lower_bound(classes.begin(), classes.end(), labels[t]);
+    if (it != classes.end() && *it == labels[t]) out[t] = static_cast<int>(it - classes.begin());
+  }
+  return out;
+}
+
+std::vector<int> location_labels(const sims::MapSpec& spec) {
+  std::vector<int> l;
+  for (const auto& loc : spec.locations) l.push_back(loc.label);
+  std::sort(l.begin(), l.end());
+  return l;
+}
+
+std::vector<int> event_labels(const sims::MapSpec& spec) {
+  std::vector<int> l;
+  for (const auto& e : spec.events) l.push_back(e.label);
+  std::sort(l.begin(), l.end());
+  return l;
+}
+
+}  // namespace rcnav::experiments::ch4

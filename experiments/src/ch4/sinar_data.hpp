@@ -1,0 +1,57 @@
+#pragma once
+// Data generation for the chapter 4 SINAR experiments: the world, robot and explorer from
+// the config's [world], [robot] and [controller] tables, a recorded closed-loop run, and the
+// network inputs and labels cut from the recording.
+//
+// Config keys read (all required in the experiment's config file):
+//   world.map                 "S6" (a map of sims/worlds) or a path to a map .toml file
+//   robot.sensors, robot.distance_noise, robot.radius, robot.speed, robot.turn_noise_deg
+//   controller.*              ExplorerOptions fields (explorer.hpp)
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ch4/explorer.hpp"
+#include "rcnav/experiments/config.hpp"
+#include "rcnav/kernels/types.hpp"
+#include "rcnav/sims/recording.hpp"
+#include "rcnav/sims/sinar/robot.hpp"
+#include "rcnav/sims/world.hpp"
+
+namespace rcnav::experiments::ch4 {
+
+// Loads "world.map" (a world name or a path ending in .toml) once per call.
+std::shared_ptr<const sims::WorldGeometry> load_geometry(const Config& config);
+
+sims::sinar::RobotOptions robot_from_config(const Config& config);
+ExplorerOptions explorer_from_config(const Config& config);
+
+// Called at the start of step t (before sensing); may teleport the robot (kidnapping).
+using StepHook = std::function<void(std::int64_t step, sims::RobotSim& robot)>;
+
+// A recorded run of `steps` steps of the explorer from the map's start pose. All randomness
+// from `seed`: world and robot noise (SinarSim streams), controller ({seed, 7}).
+sims::Recording record_run(const Config& config, const std::shared_ptr<const sims::WorldGeometry>& geometry,
+                           std::uint64_t seed, std::int64_t steps, const StepHook& hook = {});
+
+// Network inputs, one row per step: the distance readings (as the robot sensed them, noisy),
+// and with `with_turn` the applied direction adjustment divided by the robot's maximum turn
+// (in [-1, 1]): n_i = 17 + 1 for SINAR (Tables 4.2, 4.5), 17 (Table 4.4).
+MatrixXd sensor_inputs(const sims::Recording& rec, bool with_turn, double max_turn_deg);
+
+// Pose targets (Sec. 4.4.4.1, normalisation unspecified in the thesis): x / width, y / height,
+// and the heading mapped to [0, 1) by (wrap(heading - cut) + pi) / (2 pi), so the jump of the
+// wrap-around sits at the heading `cut_deg` (rcnav's choice; documented in docs/ch4.md).
+MatrixXd pose_targets(const sims::Recording& rec, double width, double height, double cut_deg);
+
+// Class index per step from labels: label -> index of the label in `classes` (sorted label
+// values), kNoClass (-1) for a label not in it (e.g. 0 = no event).
+std::vector<int> class_indices(const std::vector<int>& labels, const std::vector<int>& classes);
+
+// The location labels of a map, sorted; the event labels of a map, sorted.
+std::vector<int> location_labels(const sims::MapSpec& spec);
+std::vector<int> event_labels(const sims::MapSpec& spec);
+
+}  // namespace rcnav::experiments::ch4

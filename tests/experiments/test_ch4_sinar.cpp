@@ -1,0 +1,212 @@
+// Chapter 4 SINAR experiments: a tiny configuration of each runs end to end on a small ring
+// world written here (so the test does not depend on the thesis maps), and its outputs have
+// the right shape and sane ranges; bad configs fail with clear errors.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "rcnav/experiments/registry.hpp"
+#include "rcnav/experiments/runner.hpp"
+#include "rcnav/kernels/error.hpp"
+
+using namespace rcnav::experiments;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A 300 x 200 ring corridor around a central block: 8 locations, 2 events, 2 targets.
+const char* kRing = R"(
+[map]
+name = "ch4-test-ring"
+unit = "du"
+size = [300, 200]
+[start]
+at = [40, 100]
+heading_deg = 90
+[targets]
+policy = "one_random"
+[[wall]]
+rect = [0, 0, 300, 200]
+[[wall]]
+rect = [80, 70, 220, 130]
+[[target]]
+name = "bottom"
+rect = [145, 8, 155, 18]
+[[target]]
+name = "top"
+rect = [145, 182, 155, 192]
+[[location]]
+label = 1
+at = [40, 35]
+[[location]]
+label = 2
+at = [150, 35]
+[[location]]
+label = 3
+at = [260, 35]
+[[location]]
+label = 4
+at = [260, 100]
+[[location]]
+label = 5
+at = [260, 165]
+[[location]]
+label = 6
+at = [150, 165]
+[[location]]
+label = 7
+at = [40, 165]
+[[location]]
+label = 8
+at = [40, 100]
+[[event]]
+label = 1
+name = "left"
+rect = [0, 70, 80, 130]
+duration = 40
+[[event]]
+label = 2
+name = "right"
+rect = [220, 70, 300, 130]
+duration = 40
+)";
+
+fs::path ring_map() {
+  const auto dir = fs::temp_directory_path() / "rcnav_test_ch4";
+  fs::create_directories(dir);
+  const auto p = dir / "ring.toml";
+  std::ofstream(p) << kRing;
+  return p;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  auto d = fs::temp_directory_path() / ("rcnav_test_ch4_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+// Overrides shared by every tiny run: the ring world, a fast robot, a tiny reservoir.
+std::vector<std::string> tiny(std::vector<std::string> extra) {
+  std::vector<std::string> o = {"world.map=\"" + ring_map().string() + "\"", "robot.speed=2.0",
+                                "reservoir.size=30", "reservoir.warmup=10", "protocol.reservoirs=2"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return o;
+}
+
+RunSummary run_tiny(const std::string& id, const std::vector<std::string>& extra) {
+  register_builtin_experiments();
+  const auto e = require_experiment(id);
+  RunOptions o;
+  o.protocol = Protocol::Full;
+  o.overrides = tiny(extra);
+  o.out_dir = fresh_dir(id);
+  o.quiet = true;
+  return run_experiment(*e, o);
+}
+
+void check_rows(const RunSummary& s) {
+  REQUIRE_FALSE(s.result.rows.empty());
+  for (const auto& row : s.result.rows) {
+    INFO(row.metric);
+    REQUIRE(row.experiment == s.id);
+    if (row.unit == "%" && std::isfinite(row.rcnav_mean)) {
+      REQUIRE(row.rcnav_mean >= 0.0);
+      REQUIRE(row.rcnav_mean <= 100.0);
+    }
+    REQUIRE(row.n >= 0);
+  }
+  for (const auto& f : s.result.figures) REQUIRE(fs::file_size(s.out_dir / f.file) > 200);
+  REQUIRE(fs::exists(s.out_dir / "table.csv"));
+}
+
+const ResultRow& row_named(const RunSummary& s, const std::string& prefix) {
+  for (const auto& r : s.result.rows)
+    if (r.metric.rfind(prefix, 0) == 0) return r;
+  FAIL("no row " << prefix);
+  return s.result.rows.front();
+}
+
+}  // namespace
+
+TEST_CASE("every chapter 4 SINAR experiment is registered with its config", "[ch4]") {
+  register_builtin_experiments();
+  for (const char* id : {"ch4.event.sinar", "ch4.resample-vs-size", "ch4.pose.S4", "ch4.pose.S5", "ch4.loc.S6",
+                         "ch4.loc.S6mov", "ch4.loc.S7", "ch4.kidnap.S6"}) {
+    INFO(id);
+    const auto e = find_experiment(id);
+    REQUIRE(e != nullptr);
+    REQUIRE(e->chapter() == 4);
+    // Both protocols give a valid config.
+    REQUIRE(make_config(*e, Protocol::Full, {}).integer("protocol.reservoirs") >= 1);
+    REQUIRE(make_config(*e, Protocol::Quick, {}).integer("protocol.reservoirs") >= 1);
+  }
+}
+
+TEST_CASE("ch4.event.sinar runs end to end on a tiny configuration", "[ch4]") {
+  const auto s = run_tiny("ch4.event.sinar", {"data.steps=8000", "reservoir.downsample=5", "protocol.folds=3"});
+  check_rows(s);
+  const auto& test = row_named(s, "test CR");
+  REQUIRE(test.n == 2);
+  REQUIRE(std::isfinite(test.rcnav_mean));
+  REQUIRE(test.thesis.value() == Approx(93.2));
+  // "No event" dominates the ring, so any sensible detector beats chance by far.
+  REQUIRE(test.rcnav_mean > 50.0);
+  REQUIRE(row_named(s, "test TP event 1").n >= 1);
+  REQUIRE(s.result.figures.size() == 1);
+}
+
+TEST_CASE("ch4.resample-vs-size gives one row per grid point and the plot", "[ch4]") {
+  const auto s = run_tiny("ch4.resample-vs-size", {"data.steps=6000", "reservoir.downsample=5", "protocol.folds=3",
+                                                   "grid.downsample=[2,5]", "grid.size=[10,30]"});
+  check_rows(s);
+  REQUIRE(s.result.rows.size() == 4);
+  REQUIRE_FALSE(s.result.claims.empty());
+  REQUIRE(s.result.details["grid"].size() == 4);
+}
+
+TEST_CASE("ch4.pose.S4 regresses the pose with output feedback", "[ch4]") {
+  const auto s = run_tiny("ch4.pose.S4", {"reservoir.downsample=5", "protocol.train_samples=400",
+                                          "protocol.test_samples=100"});
+  check_rows(s);
+  const auto& r = row_named(s, "test NMSE (mean");
+  REQUIRE(r.n == 2);
+  REQUIRE(std::isfinite(r.rcnav_mean));
+  REQUIRE(r.rcnav_mean >= 0.0);
+  REQUIRE(r.thesis.value() == Approx(0.025));
+  REQUIRE(s.result.figures.size() == 1);
+}
+
+TEST_CASE("ch4.loc.S6 compares leak and no leak with a claim", "[ch4]") {
+  const auto s = run_tiny("ch4.loc.S6", {"data.steps=12000", "reservoir.downsample=10", "protocol.folds=4"});
+  check_rows(s);
+  REQUIRE(row_named(s, "test CR (leak no)").n == 2);
+  REQUIRE(row_named(s, "test CR (leak yes").n == 2);
+  REQUIRE(row_named(s, "train CR (leak no)").thesis.value() == Approx(94.0));
+  REQUIRE(s.result.claims.size() == 1);
+  // The ring's 8 locations are easy: far above the 12.5 % of guessing.
+  REQUIRE(row_named(s, "test CR (leak yes").rcnav_mean > 30.0);
+  REQUIRE(s.result.details["locations"] == 8);
+}
+
+TEST_CASE("ch4.kidnap.S6 reports the recovery after each teleport", "[ch4]") {
+  const auto s = run_tiny("ch4.kidnap.S6", {"data.steps=12000", "reservoir.downsample=10", "kidnap.test_steps=3000",
+                                            "kidnap.at=[1000,2000]", "kidnap.to=[3,7]", "kidnap.confirm_steps=10",
+                                            "kidnap.plot_after=200"});
+  check_rows(s);
+  REQUIRE(s.result.figures.size() == 2);
+  REQUIRE(s.result.details["kidnaps_reservoir0"].size() == 2);
+  REQUIRE(s.result.details["kidnaps_reservoir0"][0]["to"] == 3);
+}
+
+TEST_CASE("bad chapter 4 configs fail with clear errors", "[ch4]") {
+  REQUIRE_THROWS_WITH(run_tiny("ch4.loc.S7", {"reservoir.size=0"}), Catch::Contains("size"));
+  REQUIRE_THROWS_WITH(run_tiny("ch4.loc.S7", {"targets.relabel=sometimes"}), Catch::Contains("targets.relabel"));
+  REQUIRE_THROWS_WITH(run_tiny("ch4.kidnap.S6", {"kidnap.to=[99,3]"}), Catch::Contains("location 99"));
+  REQUIRE_THROWS_WITH(run_tiny("ch4.kidnap.S6", {"kidnap.at=[5]", "kidnap.to=[3,4]"}), Catch::Contains("kidnap.at"));
+  REQUIRE_THROWS_WITH(run_tiny("ch4.pose.S5", {"reservoir.feedback=false"}), Catch::Contains("feedback"));
+  REQUIRE_THROWS(run_tiny("ch4.event.sinar", {"world.map=\"/nonexistent/map.toml\""}));
+}
