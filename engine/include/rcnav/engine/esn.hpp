@@ -37,9 +37,13 @@ inline constexpr std::uint64_t W = 1;
 inline constexpr std::uint64_t Win = 2;
 inline constexpr std::uint64_t Wfb = 3;
 inline constexpr std::uint64_t Bias = 4;
-// State noise of training sequence s: Rng(derive_seed(spec.seed, {StateNoise, s})).
 inline constexpr std::uint64_t StateNoise = 5;
 }  // namespace seed_purpose
+
+// Seed of the state noise (2.20): training sequence s draws from
+// Rng(derive_seed(noise_seed(spec), {s})), n_r normals per step in unit order, exactly as
+// kernels::harvest with HarvestOptions{sqrt(noise_variance), noise_seed(spec), s}.
+std::uint64_t noise_seed(const ReservoirSpec& spec) noexcept;
 
 // Weights given from elsewhere (e.g. loaded from .npy / .mtx files).
 struct ExternalWeights {
