@@ -1,8 +1,13 @@
-// Experiments of this chapter, in catalogue order (none implemented yet).
+// Experiments of chapter 3, in catalogue order.
 #include "builtin_factories.hpp"
+#include "recna_experiment.hpp"
+#include "tmaze_experiment.hpp"
 
 namespace rcnav::experiments {
 
-std::vector<ExperimentFactory> ch3_factories() { return {}; }
+std::vector<ExperimentFactory> ch3_factories() {
+  return {[] { return std::make_shared<ch3::RecnaExperiment>(); },
+          [] { return std::make_shared<ch3::TmazeExperiment>(); }};
+}
 
 }  // namespace rcnav::experiments

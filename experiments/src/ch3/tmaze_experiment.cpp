@@ -1,0 +1,334 @@
+#include "tmaze_experiment.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "network_controllers.hpp"
+#include "plots.hpp"
+#include "recording_data.hpp"
+#include "rcnav/engine/esn.hpp"
+#include "rcnav/engine/readout.hpp"
+#include "rcnav/experiments/configs.hpp"
+#include "rcnav/experiments/svg_plot.hpp"
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/random.hpp"
+#include "rcnav/kernels/threading.hpp"
+#include "rcnav/sims/map.hpp"
+#include "rcnav/sims/sinar/robot.hpp"
+#include "rcnav/sims/sinar/tmaze.hpp"
+
+namespace rcnav::experiments::ch3 {
+namespace {
+
+using sims::sinar::Side;
+
+const std::uint64_t kData = hash_name("ch3.tmaze/data");
+const std::uint64_t kTest = hash_name("ch3.tmaze/test");
+
+struct TmazeSettings {
+  std::vector<std::string> worlds, labels;
+  std::vector<int> test_steps;
+  std::vector<int> sensors;
+  double train_noise = 0.05;
+  std::vector<double> test_noise;
+  double turn_noise_deg = 2.0, speed_noise = 0.5;
+  int episodes = 50, max_steps = 200;
+  sims::sinar::TmazeEpisodeOptions episode;
+  engine::ReservoirSpec spec;
+  int reservoirs = 10, runs = 30;
+
+  static TmazeSettings from(const Config& c, int reservoirs_override) {
+    TmazeSettings s;
+    s.worlds = c.strings("mazes.worlds");
+    s.labels = c.strings("mazes.labels");
+    for (auto n : c.integers("mazes.test_steps")) {
+      if (n < 1 || n > 100000) throw InvalidArgument(fmt::format("mazes.test_steps: {} must be in [1, 100000]", n));
+      s.test_steps.push_back(static_cast<int>(n));
+    }
+    if (s.worlds.empty() || s.labels.size() != s.worlds.size() || s.test_steps.size() != s.worlds.size())
+      throw InvalidArgument(fmt::format("mazes: worlds, labels and test_steps need the same (nonzero) length, got {}, {}, {}",
+                                        s.worlds.size(), s.labels.size(), s.test_steps.size()));
+    for (auto n : c.integers("robot.sensors")) {
+      if (n < 1 || n > 360) throw InvalidArgument(fmt::format("robot.sensors: {} must be in [1, 360]", n));
+      s.sensors.push_back(static_cast<int>(n));
+    }
+    if (s.sensors.empty()) throw InvalidArgument("robot.sensors: needs at least one robot model");
+    s.train_noise = c.number_in("robot.train_noise", 0.0, 1.0);
+    for (double v : c.numbers("robot.test_noise")) {
+      if (!(v >= 0.0 && v <= 1.0)) throw InvalidArgument(fmt::format("robot.test_noise: {} is outside [0, 1]", v));
+      s.test_noise.push_back(v);
+    }
+    if (s.test_noise.empty()) throw InvalidArgument("robot.test_noise: needs at least one noise level");
+    s.turn_noise_deg = c.number_in("robot.turn_noise_deg", 0.0, 90.0);
+    s.speed_noise = c.number_in("robot.speed_noise", 0.0, 17.0);
+    s.episodes = static_cast<int>(c.integer_in("data.episodes", 2, 100000));
+    s.max_steps = static_cast<int>(c.integer_in("data.max_steps", 1, 100000));
+    s.episode.warmup = static_cast<int>(c.integer_in("episode.warmup", 0, 100000));
+    s.episode.start_jitter = c.number_in("episode.start_jitter", 0.0, 1000.0);
+    s.episode.heading_jitter_deg = c.number_in("episode.heading_jitter_deg", 0.0, 180.0);
+    s.episode.validate();
+    auto& r = s.spec;
+    r.size = c.integer_in("reservoir.size", 1, 20000);
+    r.reservoir_fraction = c.number("reservoir.reservoir_fraction");
+    r.spectral_radius = c.number("reservoir.spectral_radius");
+    r.input_fraction = c.number("reservoir.input_fraction");
+    r.input_scaling = c.number("reservoir.input_scaling");
+    r.bias = c.boolean("reservoir.bias");
+    r.leak = c.number("reservoir.leak");
+    r.readout_input = c.boolean("reservoir.readout_input");
+    engine::set_field(r, "distribution", c.string("reservoir.distribution"));
+    r.ridge = c.number("reservoir.ridge");
+    r.warmup = s.episode.warmup;  // the still warm-up is what the readout never sees
+    r.feedback = false;
+    r.validate();
+    s.reservoirs = reservoirs_override > 0 ? reservoirs_override
+                                           : static_cast<int>(c.integer_in("protocol.reservoirs", 1, 10000));
+    s.runs = static_cast<int>(c.integer_in("protocol.runs", 2, 100000));
+    if (s.runs % 2 != 0) throw InvalidArgument(fmt::format("protocol.runs: {} must be even (half left, half right)", s.runs));
+    return s;
+  }
+
+  sims::sinar::RobotOptions robot(int n_sensors, double noise) const {
+    auto o = sims::sinar::sinar2();
+    o.sensors = n_sensors;
+    o.noise = {noise, noise};
+    o.turn_noise_deg = turn_noise_deg;
+    o.speed_noise = speed_noise;
+    o.validate();
+    return o;
+  }
+};
+
+// One maze x robot model: the training data and what its reservoirs did.
+struct Condition {
+  std::size_t maze = 0, model = 0;
+  std::vector<sims::Recording> examples;  // rule-driver runs, warm-up included
+  std::vector<Side> example_sides;
+  std::vector<double> driver_steps;
+  // [reservoir][noise] -> successes by side, and end positions (plotted).
+  std::vector<std::vector<std::array<int, 2>>> wins;
+  std::vector<std::vector<std::vector<std::array<double, 3>>>> ends;  // x, y, side
+  sims::Recording example_test;  // reservoir 0, first left run, first noise level
+};
+
+Side side_of_run(int run) { return run % 2 == 0 ? Side::Left : Side::Right; }
+
+}  // namespace
+
+std::string TmazeExperiment::measures() const {
+  return "T-maze A/B, 3/7 sensors, 1/5 % noise: % correct arm (Tables 3.5, 3.6)";
+}
+
+std::string TmazeExperiment::default_config() const { return std::string(embedded_config("ch3.tmaze")); }
+
+ExperimentResult TmazeExperiment::run(const RunContext& context) const {
+  const Config& c = context.config;
+  const TmazeSettings s = TmazeSettings::from(c, context.reservoirs);
+  std::vector<sims::MapSpec> maps;
+  std::vector<std::shared_ptr<const sims::WorldGeometry>> geos;
+  for (const auto& w : s.worlds) {
+    maps.push_back(sims::load_world(w));
+    geos.push_back(std::make_shared<const sims::WorldGeometry>(maps.back()));
+    (void)sims::sinar::TmazeLayout::from_map(maps.back());  // fails early on a map without T-maze regions
+  }
+  const std::size_t n_cond = s.worlds.size() * s.sensors.size();
+  std::vector<Condition> cond(n_cond);
+  const std::size_t n_noise = s.test_noise.size();
+
+  // --- training data: rule-driver runs, alternating sign sides ---
+  tbb::parallel_for(std::size_t{0}, n_cond, [&](std::size_t k) {
+    const SerialKernelScope serial;
+    Condition& q = cond[k];
+    q.maze = k / s.sensors.size();
+    q.model = k % s.sensors.size();
+    const auto layout = sims::sinar::TmazeLayout::from_map(maps[q.maze]);
+    sims::sinar::SinarSim sim(geos[q.maze], s.robot(s.sensors[q.model], s.train_noise), 0);
+    for (int e = 0; e < s.episodes; ++e) {
+      const Side side = side_of_run(e);
+      sims::sinar::TmazeDriver driver(layout, side);
+      auto run = sims::sinar::run_tmaze_episode(sim, driver, side, derive_seed(context.seed, {kData, q.maze, q.model,
+                                                                                             static_cast<std::uint64_t>(e)}),
+                                                s.max_steps, true, s.episode);
+      q.driver_steps.push_back(run.steps);
+      q.examples.push_back(std::move(run.recording));
+      q.example_sides.push_back(side);
+    }
+  });
+
+  // --- reservoirs: every (condition, reservoir) is an independent task ---
+  for (auto& q : cond) {
+    q.wins.assign(static_cast<std::size_t>(s.reservoirs), std::vector<std::array<int, 2>>(n_noise, {0, 0}));
+    q.ends.assign(static_cast<std::size_t>(s.reservoirs), std::vector<std::vector<std::array<double, 3>>>(n_noise));
+  }
+  if (context.progress) context.progress->set_total(static_cast<std::int64_t>(n_cond) * s.reservoirs);
+  tbb::parallel_for(std::size_t{0}, n_cond * static_cast<std::size_t>(s.reservoirs), [&](std::size_t task) {
+    const SerialKernelScope serial;
+    Condition& q = cond[task / static_cast<std::size_t>(s.reservoirs)];
+    const auto r = static_cast<std::size_t>(task % static_cast<std::size_t>(s.reservoirs));
+    const InputLayout layout{s.sensors[q.model], true, false};
+    std::vector<MatrixXd> inputs, targets;
+    for (const auto& rec : q.examples) {
+      inputs.push_back(recording_inputs(rec, layout));
+      targets.push_back(recording_targets(rec, 2));
+    }
+    engine::ReservoirSpec spec = s.spec;
+    spec.seed = derive_seed(context.seed, {r, task / static_cast<std::size_t>(s.reservoirs)});
+    engine::Esn esn = engine::Esn::generate(spec, layout.size(), 2);
+    esn.set_readout(engine::train_readout(esn, inputs, targets));
+    EsnController net(esn, layout);
+    for (std::size_t v = 0; v < n_noise; ++v) {
+      sims::sinar::SinarSim sim(geos[q.maze], s.robot(s.sensors[q.model], s.test_noise[v]), 0);
+      for (int run = 0; run < s.runs; ++run) {
+        const Side side = side_of_run(run);
+        auto out = sims::sinar::run_tmaze_episode(
+            sim, net, side, derive_seed(context.seed, {kTest, q.maze, q.model, r, v, static_cast<std::uint64_t>(run)}),
+            s.test_steps[q.maze], false, s.episode);
+        q.wins[r][v][side == Side::Left ? 0 : 1] += out.success ? 1 : 0;
+        const auto p = sim.pose();
+        q.ends[r][v].push_back({p.x, p.y, side == Side::Left ? 0.0 : 1.0});
+        if (r == 0 && v == 0 && run == 0) q.example_test = std::move(out.recording);
+      }
+    }
+    if (context.progress) context.progress->advance();
+  });
+
+  // --- rows: one per table cell (maze x model x side), per noise level ---
+  ExperimentResult result;
+  const int half = s.runs / 2;
+  // pct[v][maze][model][side]: per-reservoir success percentages
+  auto pct = [&](std::size_t v, const Condition& q, int side) {
+    std::vector<double> p;
+    for (const auto& w : q.wins) p.push_back(100.0 * w[v][static_cast<std::size_t>(side)] / half);
+    return p;
+  };
+  for (std::size_t v = 0; v < n_noise; ++v) {
+    const double noise_pct = 100.0 * s.test_noise[v];
+    const std::string tkey = fmt::format("thesis.pct_noise{:.0f}", noise_pct);
+    const std::vector<double> thesis = c.has(tkey) ? c.numbers(tkey) : std::vector<double>{};
+    for (const auto& q : cond)
+      for (int side = 0; side < 2; ++side) {
+        const auto vals = pct(v, q, side);
+        const auto m = mean_std(vals);
+        ResultRow row;
+        row.experiment = "ch3.tmaze";
+        row.metric = fmt::format("maze {}, {} sensors, {} goal, {:g} % noise", s.labels[q.maze], s.sensors[q.model],
+                                 side == 0 ? "left" : "right", noise_pct);
+        row.unit = "%";
+        // The thesis arrays follow maze A, B x 3, 7 sensors x left, right.
+        const std::size_t idx = (q.maze * 2 + (s.sensors[q.model] == 7 ? 1 : 0)) * 2 + static_cast<std::size_t>(side);
+        if (s.sensors[q.model] == 3 || s.sensors[q.model] == 7)
+          if (idx < thesis.size() && q.maze < 2) row.thesis = thesis[idx];
+        row.rcnav_mean = m.mean;
+        row.rcnav_std = m.std;
+        row.n = s.reservoirs;
+        if (row.differs_notably())
+          row.note = "rcnav's T-mazes, signs and rule driver are re-creations of the missing figures";
+        result.rows.push_back(row);
+      }
+  }
+  for (std::size_t m = 0; m < s.worlds.size(); ++m) {
+    std::vector<double> steps;
+    for (const auto& q : cond)
+      if (q.maze == m) steps.insert(steps.end(), q.driver_steps.begin(), q.driver_steps.end());
+    const auto ms = mean_std(steps);
+    ResultRow row;
+    row.experiment = "ch3.tmaze";
+    row.metric = fmt::format("rule-driver run length, maze {}", s.labels[m]);
+    row.unit = "steps";
+    if (c.has("thesis.driver_steps") && m < c.numbers("thesis.driver_steps").size()) {
+      row.thesis = c.numbers("thesis.driver_steps")[m];
+      row.thesis_std = c.numbers("thesis.driver_steps_std")[m];
+    }
+    row.rcnav_mean = ms.mean;
+    row.rcnav_std = ms.std;
+    row.n = static_cast<int>(steps.size());
+    result.rows.push_back(row);
+  }
+
+  // --- claims: compare mean(left, right) success cell by cell ---
+  auto cell = [&](std::size_t v, std::size_t maze, std::size_t model) {
+    const auto& q = cond[maze * s.sensors.size() + model];
+    return 0.5 * (mean_std(pct(v, q, 0)).mean + mean_std(pct(v, q, 1)).mean);
+  };
+  const auto model_of = [&](int n) {
+    return static_cast<std::size_t>(std::find(s.sensors.begin(), s.sensors.end(), n) - s.sensors.begin());
+  };
+  const std::size_t m3 = model_of(3), m7 = model_of(7);
+  if (m3 < s.sensors.size() && m7 < s.sensors.size()) {
+    bool pass = true;
+    std::string ev;
+    for (std::size_t v = 0; v < n_noise; ++v)
+      for (std::size_t m = 0; m < s.worlds.size(); ++m) {
+        const double a = cell(v, m, m3), b = cell(v, m, m7);
+        pass = pass && b > a;
+        ev += fmt::format("{}maze {} {:g} %: 7 sensors {:.0f} % vs 3 sensors {:.0f} %", ev.empty() ? "" : "; ", s.labels[m],
+                          100.0 * s.test_noise[v], b, a);
+      }
+    result.claims.push_back({"7 sensors beat 3 in the T-maze", pass, ev});
+  }
+  if (s.worlds.size() >= 2) {
+    bool pass = true;
+    std::string ev;
+    for (std::size_t v = 0; v < n_noise; ++v)
+      for (std::size_t k = 0; k < s.sensors.size(); ++k) {
+        const double a = cell(v, 0, k), b = cell(v, 1, k);
+        pass = pass && b < a;
+        ev += fmt::format("{}{} sensors {:g} %: maze {} {:.0f} % vs maze {} {:.0f} %", ev.empty() ? "" : "; ", s.sensors[k],
+                          100.0 * s.test_noise[v], s.labels[1], b, s.labels[0], a);
+      }
+    result.claims.push_back({"the longer T-maze is harder", pass, ev});
+  }
+
+  // --- figures: end positions (Figs 3.14, 3.15) and an example run (Fig. 3.12(a)) ---
+  if (!context.out_dir.empty()) {
+    const std::size_t model = m7 < s.sensors.size() ? m7 : s.sensors.size() - 1;
+    for (std::size_t m = 0; m < s.worlds.size(); ++m) {
+      const auto& q = cond[m * s.sensors.size() + model];
+      Series left{"left sign", {}, {}, "#000", true}, right{"right sign", {}, {}, "#c33", true};
+      for (const auto& per_res : q.ends)
+        for (const auto& e : per_res[0]) (e[2] < 0.5 ? left : right).x.push_back(e[0]), (e[2] < 0.5 ? left : right).y.push_back(e[1]);
+      const std::string fig = m == 0 ? "Fig. 3.14" : (m == 1 ? "Fig. 3.15" : "Fig.");
+      const std::string name = fmt::format("fig3_{}_endpoints_{}.svg", m == 0 ? 14 : 15 + static_cast<int>(m) - 1, s.labels[m]);
+      SvgPlot p(fmt::format("{}: end positions in maze {} ({} sensors, {:g} % noise, {} runs)", fig, s.labels[m],
+                            s.sensors[model], 100.0 * s.test_noise[0], s.reservoirs * s.runs),
+                "x (d.u.)", "y (d.u.)");
+      p.equal_aspect().add_segments(world_segments(maps[m])).add(std::move(left)).add(std::move(right));
+      p.save((context.out_dir / name).string(), 680, 420);
+      result.figures.push_back({name, fmt::format("{}: final robot positions in maze {}, by sign side", fig, s.labels[m])});
+
+      const std::string tname = fmt::format("fig3_12_trajectory_{}.svg", s.labels[m]);
+      SvgPlot t(fmt::format("Fig. 3.12(a): maze {}, left sign: network run (solid) and a training example", s.labels[m]),
+                "x (d.u.)", "y (d.u.)");
+      t.equal_aspect().add_segments(world_segments(maps[m]));
+      t.add(path_series(q.example_test, 0, q.example_test.size(), 1, "network", "#000"));
+      const auto& ex = q.examples.front();
+      auto ser = path_series(ex, 0, ex.size(), 1, "training example", "#888");
+      ser.points = true;
+      t.add(std::move(ser));
+      t.save((context.out_dir / tname).string(), 680, 420);
+      result.figures.push_back({tname, fmt::format("Fig. 3.12(a): a test trajectory in maze {} beside a training run", s.labels[m])});
+    }
+  }
+
+  // --- details ---
+  auto jc = nlohmann::json::array();
+  for (const auto& q : cond) {
+    nlohmann::json j = {{"maze", s.labels[q.maze]}, {"sensors", s.sensors[q.model]}, {"driver_steps", q.driver_steps}};
+    auto jr = nlohmann::json::array();
+    for (const auto& w : q.wins) {
+      auto jn = nlohmann::json::array();
+      for (std::size_t v = 0; v < n_noise; ++v) jn.push_back({{"noise", s.test_noise[v]}, {"left_wins", w[v][0]}, {"right_wins", w[v][1]}});
+      jr.push_back(jn);
+    }
+    j["reservoirs"] = jr;
+    jc.push_back(j);
+  }
+  result.details["conditions"] = jc;
+  result.details["runs_per_side"] = half;
+  return result;
+}
+
+}  // namespace rcnav::experiments::ch3
