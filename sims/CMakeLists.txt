@@ -5,4 +5,7 @@ if(_sims_sources)
   rcnav_add_library(sims
     PUBLIC_DEPS rcnav::kernels TBB::tbb
     PRIVATE_DEPS PkgConfig::ODE tomlplusplus::tomlplusplus fmt::fmt)
+  # The thesis worlds (sims/worlds/*.toml), found by load_world(); RCNAV_WORLDS_DIR overrides.
+  target_compile_definitions(rcnav_sims PRIVATE RCNAV_SIMS_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds")
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rcnav/worlds FILES_MATCHING PATTERN "*.toml")
 endif()
