@@ -25,6 +25,7 @@ namespace {
 struct PoseRun {
   VectorXd nmse;        // per output
   double mean_nmse = NAN;
+  double forced_nmse = NAN;  // teacher-forced (one-step) test NMSE, a diagnostic
   MatrixXd prediction;  // test rows x 3 (reservoir rate)
 };
 
@@ -64,7 +65,7 @@ class PoseExperiment final : public Experiment {
       throw InvalidArgument("targets.downsample: '" + mode + "' is not decimate or resample");
     const MatrixXd y =
         (mode == "decimate" ? kernels::decimate(pose, dt) : engine::downsample(spec0, pose)).topRows(n_train + n_test);
-    const MatrixXd u_train = u.topRows(n_train), y_train = y.topRows(n_train);
+    const MatrixXd y_train = y.topRows(n_train);
     const MatrixXd u_test = u.bottomRows(n_test), y_test = y.bottomRows(n_test);
 
     std::vector<PoseRun> runs(static_cast<std::size_t>(n));
@@ -76,13 +77,16 @@ class PoseExperiment final : public Experiment {
       ho.extended = true;
       ho.training = true;
       ho.inputs_downsampled = true;
-      const MatrixXd z = engine::harvest(esn, u_train, y_train, ho);
+      // Teacher-forced over the whole series: rows < n_train train the readout; the test rows
+      // give the one-step (teacher-forced) diagnostic beside the free run.
+      const MatrixXd z = engine::harvest(esn, u, y, ho);
       kernels::GramAccumulator gram(z.cols(), 3);
       gram.add(z.middleRows(spec.warmup, n_train - spec.warmup), y_train.middleRows(spec.warmup, n_train - spec.warmup));
       esn.set_readout(solve_readout_from(esn, gram));
       engine::EsnRunner runner(esn, 1);
       runner.set_state(z.row(n_train - 1).head(esn.size()).transpose(), y_train.row(n_train - 1).transpose());
       PoseRun out;
+      out.forced_nmse = engine::nmse(esn.readout().predict_rows(z.bottomRows(n_test)), y_test).mean();
       out.prediction.resize(n_test, 3);
       for (Index t = 0; t < n_test; ++t) out.prediction.row(t) = runner.step(u_test.row(t).transpose()).col(0).transpose();
       out.nmse = engine::nmse(out.prediction, y_test);
@@ -91,9 +95,10 @@ class PoseExperiment final : public Experiment {
     });
 
     ExperimentResult res;
-    std::vector<double> mean, px, py, ph;
+    std::vector<double> mean, px, py, ph, forced;
     for (const auto& p : runs) {
       mean.push_back(p.mean_nmse);
+      forced.push_back(p.forced_nmse);
       px.push_back(p.nmse(0));
       py.push_back(p.nmse(1));
       ph.push_back(p.nmse(2));
@@ -106,6 +111,8 @@ class PoseExperiment final : public Experiment {
     res.rows.push_back(make_row(id_, "test NMSE x", "NMSE", stat_of(px), cfg, ""));
     res.rows.push_back(make_row(id_, "test NMSE y", "NMSE", stat_of(py), cfg, ""));
     res.rows.push_back(make_row(id_, "test NMSE heading", "NMSE", stat_of(ph), cfg, ""));
+    res.rows.push_back(make_row(id_, "teacher-forced test NMSE (diagnostic, not in the thesis)", "NMSE",
+                                stat_of(forced), cfg, ""));
 
     // Fig. 4.11: desired (light) vs predicted (dark) pose on the test set, reservoir 0.
     SvgPlot plot(fmt::format("Fig. 4.11: pose estimation in {} (test, reservoir 0)", env_), "test sample",

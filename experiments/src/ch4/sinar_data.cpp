@@ -1,10 +1,5 @@
 #include "ch4/sinar_data.hpp"
 
-#include <filesystem>
-#include <system_error>
-
-#include "ch4/fallback_worlds.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -20,12 +15,7 @@ namespace rcnav::experiments::ch4 {
 std::shared_ptr<const sims::WorldGeometry> load_geometry(const Config& config) {
   const std::string map = config.string("world.map");
   const bool is_path = map.size() > 5 && map.substr(map.size() - 5) == ".toml";
-  if (is_path) return std::make_shared<const sims::WorldGeometry>(sims::load_map(map));
-  // A map shipped in sims/worlds wins; rcnav's chapter 4 stand-in only fills a gap.
-  const auto fallback = fallback_world_toml(map);
-  std::error_code ec;
-  const bool shipped = !fallback || std::filesystem::exists(sims::world_path(map), ec);
-  sims::MapSpec spec = shipped ? sims::load_world(map) : sims::parse_map(*fallback, "rcnav-ch4-standin:" + map);
+  sims::MapSpec spec = is_path ? sims::load_map(map) : sims::load_world(map);
   return std::make_shared<const sims::WorldGeometry>(std::move(spec));
 }
 
