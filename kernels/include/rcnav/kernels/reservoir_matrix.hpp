@@ -58,7 +58,11 @@ class ReservoirMatrix {
   const SparseStorage& sparse() const noexcept { return csr_; }
 
  private:
+  static ReservoirMatrix from_csr(const Eigen::SparseMatrix<double, Eigen::RowMajor, int>& S,
+                                  Storage storage);
+
   bool sparse_ = false;
+  Index nonzeros_ = 0;  // counted once at construction
   DenseStorage dense_;
   SparseStorage csr_;
 };

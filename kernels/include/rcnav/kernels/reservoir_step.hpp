@@ -41,6 +41,9 @@ struct ReservoirOperator {
 template <class T>
 struct StepWorkspace {
   MatrixX<T> pre;
+  // X, U and Y transposed (B padded to whole SIMD vectors x rows), for CSR and narrow dense
+  // matrices in batched steps; sized by reservoir_step on first use.
+  MatrixX<T> xt, ut, yt;
   void reserve(Index n_r, Index batch) {
     if (pre.rows() != n_r || pre.cols() != batch) pre.resize(n_r, batch);
   }
@@ -49,6 +52,10 @@ struct StepWorkspace {
 // One step of B columns. X, X_next: n_r x B (must not alias); U: n_i x B (ignored when
 // n_i = 0); Y: n_o x B feedback values (ignored without feedback); noise: n_r x B values
 // already scaled, added to x', or nullptr.
+// Shapes are checked (InvalidArgument); the contents of op are not: call op.validate() once.
+// Rows are split between kernel_threads() OpenMP threads, each thread always the same rows;
+// every element's arithmetic is independent of the split, so results do not depend on the
+// thread count, and column b of a batch equals a single-column step of column b.
 template <class T>
 void reservoir_step(const ReservoirOperator<T>& op, const Eigen::Ref<const MatrixX<T>>& X,
                     const Eigen::Ref<const MatrixX<T>>& U, const Eigen::Ref<const MatrixX<T>>& Y,
@@ -71,6 +78,12 @@ template <class T>
 void harvest(const ReservoirOperator<T>& op, std::span<const MatrixX<T>> inputs,
              std::span<const MatrixX<T>> teacher, std::span<MatrixX<T>> states,
              const HarvestOptions& options = {});
+
+// values[i] = tanh(values[i]), vectorised (the nonlinearity of reservoir_step). Maximum
+// error measured against a long double reference over [-20, 20]: about 1.2 ulp in double
+// and in float; exactly +-1 where tanh rounds to +-1, tanh(x) = x for tiny x, NaN stays NaN.
+template <class T>
+void vector_tanh(std::span<T> values) noexcept;
 
 extern template struct ReservoirOperator<float>;
 extern template struct ReservoirOperator<double>;
