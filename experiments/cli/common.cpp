@@ -1,0 +1,134 @@
+#include "common.hpp"
+
+#include <charconv>
+#include <filesystem>
+#include <system_error>
+
+#include "rcnav/kernels/atomic_file.hpp"
+
+namespace rcnav::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Library messages start with the file name ("U.npy: truncated ..."); the CLI puts the
+// argument and the file first, so drop the repeated name.
+std::string without_path(std::string message, const std::string& path) {
+  const std::string prefix = path + ": ";
+  if (message.rfind(prefix, 0) == 0) return message.substr(prefix.size());
+  const std::string inner = " " + path + ":";
+  if (const auto at = message.find(inner); at != std::string::npos) message.replace(at, inner.size(), ":");
+  return message;
+}
+
+}  // namespace
+
+ArgumentError::ArgumentError(const std::string& argument, const std::string& value, const std::string& reason)
+    : InvalidArgument(argument + (value.empty() ? "" : " " + value) + ": " + reason) {}
+
+npy::Array load_array(const std::string& argument, const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw ArgumentError(argument, path, "no such file");
+  npy::Array a;
+  try {
+    a = npy::load(path);
+  } catch (const InvalidArgument& e) {
+    throw ArgumentError(argument, path, without_path(e.what(), path));
+  } catch (const IoError& e) {
+    throw ArgumentError(argument, path, without_path(e.what(), path));
+  }
+  try {
+    npy::require_finite(a, "#");
+  } catch (const InvalidArgument& e) {
+    throw ArgumentError(argument, path, std::string(e.what()).substr(3));  // drop "#: "
+  }
+  return a;
+}
+
+std::string shape_of(const npy::Array& a) { return npy::shape_string(a.shape); }
+
+MatrixXd matrix_argument(const std::string& argument, const std::string& path, const npy::Array& a) {
+  if (a.shape.size() != 2)
+    throw ArgumentError(argument, path, "expected a 2-D matrix, got shape " + shape_of(a));
+  return npy::to_matrix(a, path);
+}
+
+std::optional<VectorXd> as_vector(const npy::Array& a) {
+  const bool is_vector = a.shape.size() == 1 || (a.shape.size() == 2 && (a.shape[0] == 1 || a.shape[1] == 1));
+  if (!is_vector) return std::nullopt;
+  return Eigen::Map<const VectorXd>(a.data.data(), static_cast<Index>(a.data.size()));
+}
+
+Sequences sequences_argument(const std::string& argument, const std::string& path, const npy::Array& a) {
+  Sequences s;
+  if (a.shape.size() == 1 || a.shape.size() == 2) {
+    s.items.push_back(npy::to_matrix(a, path));
+  } else if (a.shape.size() == 3) {
+    s.batched = true;
+    const auto B = a.shape[0], T = a.shape[1], n = a.shape[2];
+    s.items.reserve(B);
+    for (std::size_t b = 0; b < B; ++b)
+      s.items.push_back(Eigen::Map<const RowMajorMatrixX<double>>(a.data.data() + b * T * n, static_cast<Index>(T),
+                                                                  static_cast<Index>(n)));
+    if (B == 0) throw ArgumentError(argument, path, "shape " + shape_of(a) + " holds no sequence");
+  } else {
+    throw ArgumentError(argument, path, "expected (T, n) or (B, T, n), got shape " + shape_of(a));
+  }
+  return s;
+}
+
+MatrixXd stack_rows(const Sequences& s) {
+  if (s.items.size() == 1) return s.items.front();
+  MatrixXd out(s.length() * static_cast<Index>(s.items.size()), s.width());
+  for (std::size_t b = 0; b < s.items.size(); ++b) out.middleRows(static_cast<Index>(b) * s.length(), s.length()) = s.items[b];
+  return out;
+}
+
+npy::Array sequences_to_array(const std::vector<MatrixXd>& items, bool batched) {
+  if (!batched) return npy::from_matrix(items.front());
+  const std::size_t B = items.size();
+  const auto T = static_cast<std::size_t>(items.front().rows()), n = static_cast<std::size_t>(items.front().cols());
+  npy::Array a;
+  a.shape = {B, T, n};
+  a.data.resize(B * T * n);
+  for (std::size_t b = 0; b < B; ++b)
+    Eigen::Map<RowMajorMatrixX<double>>(a.data.data() + b * T * n, static_cast<Index>(T), static_cast<Index>(n)) =
+        items[b];
+  return a;
+}
+
+std::optional<double> parse_number(const std::string& text) {
+  double v = 0;
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;  // from_chars does not take a '+' sign
+  const auto [ptr, ec] = std::from_chars(begin, end, v);
+  if (begin == end || ec != std::errc() || ptr != end) return std::nullopt;
+  return v;
+}
+
+std::string number_text(double v) {
+  char buffer[64];
+  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return ec == std::errc() ? std::string(buffer, ptr) : std::string("?");
+}
+
+void require_output_folder(const std::string& argument, const std::string& path) {
+  const fs::path p(path);
+  if (p.filename().empty()) throw ArgumentError(argument, path, "is not a file name");
+  const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) throw ArgumentError(argument, path, "folder " + folder.string() + " does not exist");
+  if (fs::is_directory(p, ec)) throw ArgumentError(argument, path, "is a folder");
+}
+
+void save_array(const std::string& argument, const std::string& path, const npy::Array& a) {
+  try {
+    npy::save(path, a);
+  } catch (const IoError& e) {
+    throw ArgumentError(argument, path, without_path(e.what(), path));
+  }
+}
+
+}  // namespace rcnav::cli
