@@ -109,7 +109,7 @@ TEST_CASE("scripts kidnap the robot and change the goal during a rollout", "[epu
   CHECK(rec.behaviour()[300] == 2);
   CHECK(rec.pose_at(300).x == w.nav.start(3)->pose.x);  // teleported before sensing at step 300
   CHECK(rec.held()[302] == 1);
-  CHECK(rec.room().back() == 2);
+  CHECK(w.geometry->room_at(sim.true_pose().position()) == 2);  // the stop test runs after the last move
   CHECK(rec.size() < 6000);  // it reached room 2 from room 3
 }
 

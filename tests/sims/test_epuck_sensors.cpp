@@ -63,8 +63,9 @@ TEST_CASE("IR readings equal hand-computed distances to the walls", "[epuck][sen
         const double a = pose.heading + m.sensors[i].angle;
         const Vec2 o{pose.x + m.body_radius * std::cos(a), pose.y + m.body_radius * std::sin(a)};
         const double d = to_square(o, {std::cos(a), std::sin(a)});
-        // ODE's ray-trimesh test (OPCODE) computes in single precision: 1e-7 relative.
-        const double tol = dyn == Dynamics::Physics ? 1e-4 : 1e-9;
+        // ODE walls are boxes 1 um thick centred on the map's segments: hits come up to
+        // 0.5 um / sin(incidence) early.
+        const double tol = dyn == Dynamics::Physics ? 1e-3 : 1e-9;
         INFO("variant " << variant_name(v) << " physics " << (dyn == Dynamics::Physics) << " sensor " << i << " distance " << d);
         if (d < m.ir.max_range) CHECK(sim.raw_distance(static_cast<int>(i)) == Approx(d).margin(tol));
         else CHECK(std::isinf(sim.raw_distance(static_cast<int>(i))));
@@ -75,9 +76,9 @@ TEST_CASE("IR readings equal hand-computed distances to the walls", "[epuck][sen
   // Literal values: the robot at the centre heading east, front-right sensor (-18 deg) of the
   // turret sees the wall x = 100 at 50 / cos 18 - 5 = 47.573 cm: (47.573 - 5) / 75 = 0.56764.
   EpuckSim sim(geo, quiet(Variant::Epuck3, Dynamics::Physics), 1, {50, 50, 0});
-  CHECK(sim.raw_distance(0) == Approx(50 / std::cos(deg2rad(18)) - 5).margin(1e-4));
+  CHECK(sim.raw_distance(0) == Approx(50 / std::cos(deg2rad(18)) - 5).margin(1e-3));
   CHECK(sim.sense().distance[0] == Approx(0.567642).epsilon(1e-5));
-  CHECK(sim.sense().distance[2] == Approx((45.0 - 5.0) / 75.0).margin(1e-6));  // -90 deg: wall y = 0
+  CHECK(sim.sense().distance[2] == Approx((45.0 - 5.0) / 75.0).margin(1e-5));  // -90 deg: wall y = 0
 }
 
 TEST_CASE("ODE rays and the 2D ray cast agree on the stock e-puck", "[epuck][sensors]") {
@@ -88,7 +89,7 @@ TEST_CASE("ODE rays and the 2D ray cast agree on the stock e-puck", "[epuck][sen
     EpuckSim flat(geo, quiet(Variant::Epuck2, Dynamics::Kinematic), 1, pose);
     const auto a = std::vector<double>(ode.sense().distance.begin(), ode.sense().distance.end());
     const auto b = std::vector<double>(flat.sense().distance.begin(), flat.sense().distance.end());
-    for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i] == Approx(b[i]).margin(1e-6));
+    for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i] == Approx(b[i]).margin(1e-4));
   }
 }
 
@@ -100,11 +101,11 @@ TEST_CASE("readings saturate at the range and read 0 below the minimum range", "
   CHECK(std::isinf(far.raw_distance(0)));
   // e-puck 3 (range [5, 80] cm) 2 cm from the wall: its side sensor reads 0.
   EpuckSim near(geo, quiet(Variant::Epuck3, Dynamics::Physics), 1, {50, 7, 0});  // body radius 5: rim 2 cm from y = 0
-  CHECK(near.raw_distance(2) == Approx(2.0).margin(1e-5));
+  CHECK(near.raw_distance(2) == Approx(2.0).margin(1e-3));
   CHECK(near.sense().distance[2] == 0.0);
   // e-puck 1 at 3 cm from the wall: 3 / 5 = 0.6 on the sensor facing it (stock mount at y = -3.3).
   EpuckSim close(geo, quiet(Variant::Epuck1, Dynamics::Physics), 1, {50, 6.3, 0});
-  CHECK(close.sense().distance[2] == Approx(3.0 / 5.0).margin(1e-5));
+  CHECK(close.sense().distance[2] == Approx(3.0 / 5.0).margin(1e-3));
 }
 
 TEST_CASE("sensor noise has the documented Gaussian statistics", "[epuck][sensors]") {

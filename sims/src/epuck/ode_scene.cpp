@@ -36,24 +36,26 @@ OdeScene::OdeScene(const MapSpec& map, const EpuckModel& model, const PhysicsOpt
     : model_(model), physics_(physics) {
   ensure_ode_thread();
   world_ = dWorldCreate();
+  // A threading implementation of its own: without one, every world steps through ODE's
+  // single process-wide default, which is not safe to use from two threads at once.
+  threading_ = dThreadingAllocateSelfThreadedImplementation();
+  if (!threading_) throw NumericalError("ODE threading implementation allocation failed");
+  dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
   dWorldSetGravity(world_, 0, 0, -kGravity);
   dWorldSetERP(world_, 0.2);
   dWorldSetCFM(world_, 1e-6);
   dWorldSetAutoDisableFlag(world_, 0);
-  static_space_ = dSimpleSpaceCreate(nullptr);
+  static_space_ = dHashSpaceCreate(nullptr);
+  dHashSpaceSetLevels(static_space_, -4, 3);  // cells from 6 cm to 8 m
   ray_space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
   floor_ = dCreatePlane(nullptr, 0, 0, 1, 0);
 
-  // Walls: one mesh with every wall segment; objects: one mesh each, so they can be hidden.
-  std::vector<Segment> walls;
-  for (const auto& w : map.walls)
-    for (const auto& s : w.shape.segments()) walls.push_back(s);
-  if (!walls.empty()) add_mesh(walls);
+  for (const auto& w : map.walls) add_walls(w.shape.segments());
   for (const auto& o : map.objects) {
-    object_mesh_.push_back(static_cast<int>(meshes_.size()));
-    add_mesh(o.shape.segments());
-    if (!o.visible) dGeomDisable(meshes_.back().geom);
+    objects_.push_back(add_walls(o.shape.segments()));
+    if (!o.visible)
+      for (dGeomID g : objects_.back()) dGeomDisable(g);
   }
 
   const double r = model.wheel_radius * kM;
@@ -84,8 +86,6 @@ OdeScene::OdeScene(const MapSpec& map, const EpuckModel& model, const PhysicsOpt
 
   for (std::size_t i = 0; i < model.sensors.size() * static_cast<std::size_t>(model.ir.rays); ++i) {
     dGeomID ray = dCreateRay(ray_space_, 1.0);
-    dGeomRaySetClosestHit(ray, 1);
-    dGeomRaySetBackfaceCull(ray, 0);
     dGeomSetData(ray, reinterpret_cast<void*>(i));
     rays_.push_back(ray);
   }
@@ -96,37 +96,34 @@ OdeScene::~OdeScene() {
   ensure_ode_thread();
   for (dGeomID g : {body_geom_, support_geom_[0], support_geom_[1], wheel_geom_[0], wheel_geom_[1], floor_})
     if (g) dGeomDestroy(g);
-  for (auto& mesh : meshes_) {
-    dGeomDestroy(mesh.geom);
-    dGeomTriMeshDataDestroy(mesh.data);
-  }
+  for (dGeomID g : walls_) dGeomDestroy(g);
   for (dGeomID ray : rays_) dGeomDestroy(ray);
   if (contacts_) dJointGroupDestroy(contacts_);
   if (static_space_) dSpaceDestroy(static_space_);
   if (ray_space_) dSpaceDestroy(ray_space_);
   if (world_) dWorldDestroy(world_);  // also destroys bodies and joints
+  if (threading_) dThreadingFreeImplementation(threading_);
 }
 
-void OdeScene::add_mesh(const std::vector<Segment>& segments) {
-  // ODE references the vertex and index arrays, it does not copy them: they live in meshes_
-  // (moving a Mesh keeps its vectors' buffers).
-  Mesh& mesh = meshes_.emplace_back();
+std::vector<dGeomID> OdeScene::add_walls(const std::vector<Segment>& segments) {
+  constexpr double kThickness = 1e-4;  // cm
   const double h = physics_.wall_height * kM;
+  std::vector<dGeomID> boxes;
   for (const auto& s : segments) {
-    const auto base = static_cast<dTriIndex>(mesh.vertices.size() / 3);
-    for (const auto& v : {std::array{s.a.x, s.a.y, 0.0}, std::array{s.b.x, s.b.y, 0.0}, std::array{s.b.x, s.b.y, 1.0},
-                          std::array{s.a.x, s.a.y, 1.0}}) {
-      mesh.vertices.push_back(v[0] * kM);
-      mesh.vertices.push_back(v[1] * kM);
-      mesh.vertices.push_back(v[2] * h);
-    }
-    // Both windings: ODE's body-mesh contacts are one-sided, and a wall has two sides.
-    for (dTriIndex t : {0, 1, 2, 0, 2, 3, 0, 2, 1, 0, 3, 2}) mesh.indices.push_back(base + t);
+    const Vec2 d = s.b - s.a;
+    const double len = norm(d);
+    if (len <= 0) continue;
+    // Half a thickness longer at each end, so that walls meeting at a corner leave no crack.
+    dGeomID g = dCreateBox(static_space_, (len + kThickness) * kM, kThickness * kM, h);
+    const Vec2 c = 0.5 * (s.a + s.b);
+    dGeomSetPosition(g, c.x * kM, c.y * kM, 0.5 * h);
+    dMatrix3 R;
+    dRFromAxisAndAngle(R, 0, 0, 1, std::atan2(d.y, d.x));
+    dGeomSetRotation(g, R);
+    walls_.push_back(g);
+    boxes.push_back(g);
   }
-  mesh.data = dGeomTriMeshDataCreate();
-  dGeomTriMeshDataBuildDouble(mesh.data, mesh.vertices.data(), 3 * sizeof(dReal), static_cast<int>(mesh.vertices.size() / 3),
-                              mesh.indices.data(), static_cast<int>(mesh.indices.size()), 3 * sizeof(dTriIndex));
-  mesh.geom = dCreateTriMesh(static_space_, mesh.data, nullptr, nullptr, nullptr);
+  return boxes;
 }
 
 void OdeScene::place(const Pose& pose) {
@@ -255,9 +252,10 @@ void OdeScene::cast(const Pose& pose, const std::vector<RaySensor>& sensors, uns
 }
 
 void OdeScene::set_object_visible(std::size_t object, bool visible) {
-  const dGeomID g = meshes_[static_cast<std::size_t>(object_mesh_[object])].geom;
-  if (visible) dGeomEnable(g);
-  else dGeomDisable(g);
+  for (dGeomID g : objects_[object]) {
+    if (visible) dGeomEnable(g);
+    else dGeomDisable(g);
+  }
 }
 
 }  // namespace rcnav::sims::epuck::detail

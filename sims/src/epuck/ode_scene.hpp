@@ -1,9 +1,13 @@
 #pragma once
 // The ODE side of one e-puck rollout (private to sims/): one dWorld, a static space holding
-// the walls (one trimesh) and each switchable [[object]] (one trimesh each), a space of
-// sensor rays, and the robot's bodies, whose geoms belong to no space so that only the pairs
-// that can touch are ever tested (wheels and supports against the floor plane, the body
-// circle against the static space).
+// the walls and the switchable [[object]]s, a space of sensor rays, and the robot's bodies,
+// whose geoms belong to no space so that only the pairs that can touch are ever tested
+// (wheels and supports against the floor plane, the body circle against the static space).
+//
+// Each wall segment is a vertical box 1 um thick centred on the segment: a wall with two
+// sides, as in the 2D map, within 0.5 um. Boxes rather than trimeshes: Debian's ODE is built
+// without thread-local collision data, and its trimesh colliders share global state, so only
+// primitive colliders (sphere, box, plane, ray) may run in several threads at once.
 //
 // Units: the scene takes and returns centimetres; ODE itself works in metres and kilograms.
 #include <ode/ode.h>
@@ -45,13 +49,8 @@ class OdeScene {
   void set_object_visible(std::size_t object, bool visible);
 
  private:
-  struct Mesh {
-    std::vector<dReal> vertices;
-    std::vector<dTriIndex> indices;
-    dTriMeshDataID data = nullptr;
-    dGeomID geom = nullptr;
-  };
-  void add_mesh(const std::vector<Segment>& segments);
+  // Adds one box per segment to the static space; returns them.
+  std::vector<dGeomID> add_walls(const std::vector<Segment>& segments);
   void add_contact(dContact& c, dBodyID a, dBodyID b);
   static void on_body_near(void* self, dGeomID a, dGeomID b);
   static void on_ray_near(void* self, dGeomID a, dGeomID b);
@@ -59,14 +58,15 @@ class OdeScene {
   EpuckModel model_;
   PhysicsOptions physics_;
   dWorldID world_ = nullptr;
+  dThreadingImplementationID threading_ = nullptr;
   dSpaceID static_space_ = nullptr, ray_space_ = nullptr;
   dJointGroupID contacts_ = nullptr;
   dGeomID floor_ = nullptr;
   dBodyID chassis_ = nullptr, wheel_[2] = {nullptr, nullptr};
   dJointID hinge_[2] = {nullptr, nullptr};
   dGeomID body_geom_ = nullptr, wheel_geom_[2] = {nullptr, nullptr}, support_geom_[2] = {nullptr, nullptr};
-  std::vector<Mesh> meshes_;      // [0] walls (if any), then one per [[object]]
-  std::vector<int> object_mesh_;  // mesh index of each [[object]]
+  std::vector<dGeomID> walls_;                 // every box, walls and objects
+  std::vector<std::vector<dGeomID>> objects_;  // the boxes of each [[object]]
   std::vector<dGeomID> rays_;
   double* ray_out_ = nullptr;     // result buffer of the cast in progress
   double ray_backoff_ = 0.0;

@@ -74,10 +74,16 @@ Action WallFollower::act(const Observation& obs) {
   const double d90 = distance(obs, side_[left_][0]), d45 = distance(obs, side_[left_][1]);
   const double wall = std::min(d90, d45 * c45);
   const double front = std::min(distance(obs, front_[0]), distance(obs, front_[1])) * std::cos(deg2rad(18.0));
+  // Something within front_stop at +-45 degrees (a door jamb, a corner): turn in place away
+  // from it. A round body turning about its centre never pushes into what it touches.
+  const double fl = distance(obs, side_[1][1]), fr = distance(obs, side_[0][1]);
   double v = o.speed, omega;
   if (front < o.front_stop) {
     v = 0.0;
     omega = -s * o.max_turn_rate;
+  } else if (std::min(fl, fr) < o.front_stop || obs.collided) {
+    v = 0.0;
+    omega = fl < fr ? -o.max_turn_rate : o.max_turn_rate;
   } else {
     if (std::isfinite(wall)) {
       const double align = std::isfinite(d90) && std::isfinite(d45) ? d90 - d45 * c45 : 0.0;

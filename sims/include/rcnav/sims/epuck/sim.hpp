@@ -87,7 +87,7 @@ class EpuckSim final : public RobotSim {
   EpuckSim& operator=(const EpuckSim&) = delete;
 
   // New run: world back to its initial state, robot at rest at `start`, counters cleared.
-  void reset(std::uint64_t seed, const Pose& start);
+  void reset(std::uint64_t seed, const Pose& start) override;
   void reset(std::uint64_t seed);
 
   // RobotSim. The Action is converted with action_to_wheels (drive.hpp); hold = wheels 0.

@@ -10,6 +10,8 @@
 //   wall  w = min(d(+-90 deg), d(+-45 deg) * cos 45)  on the followed side
 //   front f = min(d(-18), d(+18)) * cos 18
 //   f < front_stop:           turn in place away from the wall side
+//   d(+-45) < front_stop, or the last step collided (a wall's end caught between two
+//   sensors' beams): turn in place away from the nearer +-45 degree reading
 //   wall seen (w < max_range): omega = s * (gain * (w - set_distance) - align_gain * (d90 - d45 * cos 45))
 //   no wall seen:             arc toward the side, omega = s * speed / search_radius
 // with the forward speed reduced near obstacles ahead. Sensors are found by their angles
