@@ -31,7 +31,8 @@ inline void dot_tile(const T* W, std::ptrdiff_t ldw, const T* X, std::ptrdiff_t 
     V x[NR];
     for (int c = 0; c < NR; ++c) x[c] = load<T>(X + c * ldx + k);
     for (int r = 0; r < MR; ++r) {
-      const V w = load<T>(W + r * ldw + k);
+      V w = load<T>(W + r * ldw + k);
+      keep_in_register(w);
       for (int c = 0; c < NR; ++c) acc[r][c] += w * x[c];
     }
   }

@@ -58,34 +58,66 @@ void gather_rows(const Rows& A, std::ptrdiff_t r0, std::ptrdiff_t r1, const T* X
   }
 }
 
-template <class T, int NV, class Rows>
-inline void broadcast_block(const Rows& A, std::ptrdiff_t i, const T* Xt, std::ptrdiff_t ldxt,
-                            std::ptrdiff_t j0, int nb, T* Y, std::ptrdiff_t ldy,
-                            bool accumulate) noexcept {
+// R rows x NV vectors of columns. The R rows advance together so that R * NV independent
+// multiply-add chains hide the FMA latency (one row alone is latency-bound); each element
+// still sums its own row's entries in storage order.
+template <class T, int NV, int R, class Rows>
+inline void broadcast_tile(const Rows& A, std::ptrdiff_t i0, const T* Xt, std::ptrdiff_t ldxt,
+                           std::ptrdiff_t j0, int nb, T* Y, std::ptrdiff_t ldy,
+                           bool accumulate) noexcept {
   using V = Vec<T>;
   constexpr int L = kLanes<T>;
-  V acc[NV];
-  for (int q = 0; q < NV; ++q) acc[q] = V{};
-  const std::ptrdiff_t e0 = A.begin(i), e1 = A.end(i);
-  for (std::ptrdiff_t e = e0; e < e1; ++e) {
+  V acc[R][NV];
+  std::ptrdiff_t first[R], count[R];
+  std::ptrdiff_t common = 0;
+  for (int r = 0; r < R; ++r) {
+    for (int q = 0; q < NV; ++q) acc[r][q] = V{};
+    first[r] = A.begin(i0 + r);
+    count[r] = A.end(i0 + r) - first[r];
+    common = r == 0 ? count[r] : std::min(common, count[r]);
+  }
+  auto entry = [&](int r, std::ptrdiff_t t) {
+    const std::ptrdiff_t e = first[r] + t;
     const V w = broadcast<T>(A.values[e]);
     std::ptrdiff_t col;
     if constexpr (Rows::kDense)
-      col = e - e0;
+      col = t;
     else
       col = A.column(e);
     const T* xr = Xt + col * ldxt + j0;
-    for (int q = 0; q < NV; ++q) acc[q] += w * load<T>(xr + q * L);
-  }
-  T out[NV * L];
-  for (int q = 0; q < NV; ++q) store<T>(out + q * L, acc[q]);
-  for (int b = 0; b < nb; ++b) {
-    T& y = Y[i + (j0 + b) * ldy];
-    y = accumulate ? y + out[b] : out[b];
+    for (int q = 0; q < NV; ++q) acc[r][q] += w * load<T>(xr + q * L);
+  };
+  for (std::ptrdiff_t t = 0; t < common; ++t)
+    for (int r = 0; r < R; ++r) entry(r, t);
+  for (int r = 0; r < R; ++r)
+    for (std::ptrdiff_t t = common; t < count[r]; ++t) entry(r, t);
+  for (int r = 0; r < R; ++r) {
+    T out[NV * L];
+    for (int q = 0; q < NV; ++q) store<T>(out + q * L, acc[r][q]);
+    for (int b = 0; b < nb; ++b) {
+      T& y = Y[i0 + r + (j0 + b) * ldy];
+      y = accumulate ? y + out[b] : out[b];
+    }
   }
 }
 
 inline constexpr int kBroadcastVectors = kVectorRegisters >= 32 ? 8 : 4;  // per column block
+
+// Rows advanced together for NV vectors per row: about 8 chains in flight (2 FMA units x
+// 4 cycles latency), within the register file.
+template <int NV>
+inline constexpr int kBroadcastRows = NV >= 5 ? 1 : NV >= 3 ? 2 : 4;
+
+template <class T, int NV, class Rows>
+inline void broadcast_rows_nv(const Rows& A, std::ptrdiff_t r0, std::ptrdiff_t r1, const T* Xt,
+                              std::ptrdiff_t ldxt, std::ptrdiff_t j0, int nb, T* Y,
+                              std::ptrdiff_t ldy, bool accumulate) noexcept {
+  constexpr int R = kBroadcastRows<NV>;
+  std::ptrdiff_t i = r0;
+  for (; i + R <= r1; i += R)
+    broadcast_tile<T, NV, R>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate);
+  for (; i < r1; ++i) broadcast_tile<T, NV, 1>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate);
+}
 
 // Rows [r0, r1) of Y (+)= A X from Xt = X^T (row k at Xt + k * ldxt, ldxt a multiple of the
 // lane count, columns B..ldxt zero).
@@ -94,20 +126,20 @@ void broadcast_rows(const Rows& A, std::ptrdiff_t r0, std::ptrdiff_t r1, const T
                     std::ptrdiff_t ldxt, std::ptrdiff_t B, T* Y, std::ptrdiff_t ldy,
                     bool accumulate) noexcept {
   constexpr int L = kLanes<T>;
-  constexpr std::ptrdiff_t kBlock = kBroadcastVectors * L;
-  for (std::ptrdiff_t i = r0; i < r1; ++i) {
-    for (std::ptrdiff_t j0 = 0; j0 < B; j0 += kBlock) {
-      const int nb = static_cast<int>(std::min(kBlock, B - j0));
-      switch ((nb + L - 1) / L) {
-        case 8: if constexpr (kBroadcastVectors >= 8) { broadcast_block<T, 8>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate); } break;
-        case 7: if constexpr (kBroadcastVectors >= 7) { broadcast_block<T, 7>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate); } break;
-        case 6: if constexpr (kBroadcastVectors >= 6) { broadcast_block<T, 6>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate); } break;
-        case 5: if constexpr (kBroadcastVectors >= 5) { broadcast_block<T, 5>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate); } break;
-        case 4: broadcast_block<T, 4>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate); break;
-        case 3: broadcast_block<T, 3>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate); break;
-        case 2: broadcast_block<T, 2>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate); break;
-        default: broadcast_block<T, 1>(A, i, Xt, ldxt, j0, nb, Y, ldy, accumulate); break;
-      }
+  // As wide as the registers allow. (Narrower blocks whose slice of Xt stays in L1 measured
+  // slower: each pass re-reads the row entries and re-broadcasts every value.)
+  constexpr std::ptrdiff_t block = kBroadcastVectors * L;
+  for (std::ptrdiff_t j0 = 0; j0 < B; j0 += block) {
+    const int nb = static_cast<int>(std::min(block, B - j0));
+    switch ((nb + L - 1) / L) {
+      case 8: if constexpr (kBroadcastVectors >= 8) { broadcast_rows_nv<T, 8>(A, r0, r1, Xt, ldxt, j0, nb, Y, ldy, accumulate); } break;
+      case 7: if constexpr (kBroadcastVectors >= 7) { broadcast_rows_nv<T, 7>(A, r0, r1, Xt, ldxt, j0, nb, Y, ldy, accumulate); } break;
+      case 6: if constexpr (kBroadcastVectors >= 6) { broadcast_rows_nv<T, 6>(A, r0, r1, Xt, ldxt, j0, nb, Y, ldy, accumulate); } break;
+      case 5: if constexpr (kBroadcastVectors >= 5) { broadcast_rows_nv<T, 5>(A, r0, r1, Xt, ldxt, j0, nb, Y, ldy, accumulate); } break;
+      case 4: broadcast_rows_nv<T, 4>(A, r0, r1, Xt, ldxt, j0, nb, Y, ldy, accumulate); break;
+      case 3: broadcast_rows_nv<T, 3>(A, r0, r1, Xt, ldxt, j0, nb, Y, ldy, accumulate); break;
+      case 2: broadcast_rows_nv<T, 2>(A, r0, r1, Xt, ldxt, j0, nb, Y, ldy, accumulate); break;
+      default: broadcast_rows_nv<T, 1>(A, r0, r1, Xt, ldxt, j0, nb, Y, ldy, accumulate); break;
     }
   }
 }

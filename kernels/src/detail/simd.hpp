@@ -95,6 +95,22 @@ inline void store_partial(T* p, Vec<T> v, int count) noexcept {
 #endif
 }
 
+// Makes the compiler hold v in a register. Without it GCC re-reads a tile's row of W from
+// memory once per column (as an FMA memory operand): 28 loads per 24 FMAs, and the dense
+// kernel runs at 60 instead of 80 GFLOP/s per core (measured, n = 600, B = 32).
+template <class V>
+inline void keep_in_register(V& v) noexcept {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#if defined(__AVX512F__)
+  asm("" : "+v"(v));
+#else
+  asm("" : "+x"(v));
+#endif
+#else
+  (void)v;
+#endif
+}
+
 template <class T>
 inline Vec<T> broadcast(T x) noexcept {
   return Vec<T>{} + x;
