@@ -1,3 +1,8 @@
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 kernels (eigen-solver
+// and reductions inlined here) with -march=native; the values are always written before use.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include "recna_experiment.hpp"
 
 #include <algorithm>
