@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "experiment_commands.hpp"
 #include "rcnav/engine/version.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/threading.hpp"
@@ -67,7 +68,9 @@ int main(int argc, char** argv) {
   app.fallthrough();  // --threads may also follow the subcommand name
 
   const std::vector<Command> commands = {add_harvest(app), add_train(app),   add_predict(app),
-                                         add_resample(app), add_info(app), add_demo(app)};
+                                         add_resample(app), add_info(app), add_demo(app),
+                                         add_list(app),     add_run(app),  add_sweep(app),
+                                         add_merge(app),    add_reproduce(app)};
   const std::string prefix = message_prefix(argc, argv, commands);
 
   try {
