@@ -66,7 +66,7 @@ TEMPLATE_TEST_CASE("CSR and dense products agree with a reference for many shape
                    float, double) {
   using T = TestType;
   struct Shape { Index rows, cols; };
-  const Shape shapes[] = {{1, 1}, {7, 5}, {37, 37}, {64, 3}, {50, 70}, {130, 129}};
+  const Shape shapes[] = {{1, 1}, {7, 5}, {37, 37}, {64, 3}, {50, 70}, {130, 129}, {13, 1100}};  // 1100: several depth passes
   const double densities[] = {1.0, 0.3, 0.05};
   const Index batches[] = {1, 2, 3, 8, 17, 70};
   std::uint64_t seed = 1;
