@@ -5,6 +5,10 @@
 //   lambda = 0 is plain least squares (2.17).
 //
 // X never needs to be in memory at once: add() takes blocks of rows (time steps).
+//
+// Threads: add() uses rcnav::kernel_threads() threads (1 inside a SerialKernelScope); its work
+// is split in fixed tiles and row chunks, so the sums are bit-identical with any thread count.
+// Solves are serial (the factorisation costs far less than the Gram sums).
 #include <memory>
 #include <span>
 #include <vector>
@@ -15,12 +19,19 @@ namespace rcnav::kernels {
 
 class GramAccumulator {
  public:
+  // An empty accumulator (0 features): only useful as the identity of merge().
   GramAccumulator() = default;
+  // features >= 1, outputs >= 0, else InvalidArgument. All sums start at zero.
   GramAccumulator(Index features, Index outputs);
 
-  // Adds rows: X_block is rows x features, Y_block rows x outputs. NaN/Inf -> InvalidArgument.
+  // Adds rows: X_block is rows x features, Y_block rows x outputs. NaN/Inf -> InvalidArgument
+  // (naming the first bad entry), as do values whose squares overflow; the accumulator is then
+  // left unchanged. Blocks of a few hundred rows or more amortise the O(features^2) cost of
+  // folding a block into the totals.
   void add(const Eigen::Ref<const MatrixXd>& X_block, const Eigen::Ref<const MatrixXd>& Y_block);
   // Adds another accumulator's sums (for parallel accumulation over disjoint row blocks).
+  // Shapes must match (InvalidArgument otherwise), except that an empty accumulator
+  // (default-constructed) merges as the identity on either side.
   void merge(const GramAccumulator& other);
 
   Index features() const noexcept { return xtx_.rows(); }
@@ -36,6 +47,19 @@ class GramAccumulator {
   MatrixXd xtx_, xty_;
   VectorXd yty_;
   Index samples_ = 0;
+
+  // Sums of the block being added: checked for NaN/Inf before they touch the totals. Kept
+  // between calls so that streaming does not allocate; never copied (it holds no state).
+  struct Scratch {
+    MatrixXd xtx, xty;
+    VectorXd yty;
+    Scratch() = default;
+    Scratch(const Scratch&) {}
+    Scratch& operator=(const Scratch&) { return *this; }
+    Scratch(Scratch&&) noexcept = default;
+    Scratch& operator=(Scratch&&) noexcept = default;
+  };
+  Scratch scratch_;
 };
 
 struct RidgeOptions {
@@ -44,9 +68,25 @@ struct RidgeOptions {
   // lambda = 0 with a singular X'X: throw NumericalError (false) or return the minimum-norm
   // least-squares solution with a warning on stderr (true).
   bool allow_singular = false;
+
+  // Throws InvalidArgument naming the field: lambda < 0, NaN or Inf; an unpenalised index
+  // outside [0, features). Duplicated indices are allowed (a set).
+  void validate(Index features) const;
 };
 
+// Relative size below which a pivot (ridge_solve) or an eigenvalue (RidgePath, minimum-norm
+// solutions) counts as zero: the system is then singular.
+inline constexpr double kSingularTolerance = 1e-12;
+
 // Solves for W (features x outputs). Throws InvalidArgument for lambda < 0 or NaN.
+//
+// Method: Cholesky of A = X'X + lambda P (Eigen LLT, the fastest here: docs/bench_ridge.md).
+// Singularity test: A is singular when the Cholesky fails or when some pivot d_i = L_ii^2
+// satisfies d_i < kSingularTolerance * A_ii. d_i / A_ii is the part of column i of A not
+// explained by the columns before it; the test is invariant to scaling the columns of X.
+// Singular -> NumericalError ("X'X is singular (rank deficient); use a ridge lambda > 0"),
+// or with allow_singular the minimum-norm solution pinv(A) X'Y (symmetric eigendecomposition,
+// eigenvalues <= kSingularTolerance * the largest dropped), with one warning per process.
 MatrixXd ridge_solve(const GramAccumulator& gram, const RidgeOptions& options);
 
 // Convenience: whole X and Y in memory.
@@ -55,6 +95,15 @@ MatrixXd ridge_fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const M
 
 // Many lambdas from one eigendecomposition (regularisation sweeps): solve(lambda) costs
 // O(features^2 * outputs) instead of a new factorisation.
+//
+// Unpenalised columns U are eliminated exactly: with the penalised columns P,
+//   w_U = A_UU^-1 (b_U - A_UP w_P),  (S + lambda I) w_P = c,
+//   S = A_PP - A_PU A_UU^-1 A_UP (Schur complement),  c = b_P - A_PU A_UU^-1 b_U,
+// and S = V diag(s) V' is decomposed once. solve(lambda) equals ridge_solve with the same
+// lambda and unpenalised columns (to rounding). The constructor throws NumericalError when the
+// unpenalised columns alone are rank deficient; solve throws NumericalError when
+// s_min + lambda <= kSingularTolerance * (s_max + lambda) (for lambda = 0: X'X singular), and
+// InvalidArgument for lambda < 0 or NaN. Copies share the decomposition; solve is thread-safe.
 class RidgePath {
  public:
   RidgePath(const GramAccumulator& gram, std::vector<Index> unpenalized = {});
