@@ -35,10 +35,12 @@ SegmentGrid::SegmentGrid(std::vector<Segment> segments, Box bounds, double cell)
   if (bounds.empty()) bounds = Box{{0, 0}, {1, 1}};
   const double w = std::max(bounds.hi.x - bounds.lo.x, 1e-9), h = std::max(bounds.hi.y - bounds.lo.y, 1e-9);
   if (cell <= 0.0) {
-    // About two segments per cell on average, but never fewer than 4 cells per side.
-    const double n = std::max<double>(static_cast<double>(segments_.size()) / 2.0, 1.0);
-    cell = std::sqrt(w * h / n);
-    cell = std::min(cell, std::max(w, h) / 4.0);
+    // About one segment crossing a cell on average: the mean free path between walls is
+    // about area / total wall length, so cells of that size let a ray stop after a few.
+    double length = 0.0;
+    for (const auto& sg : segments_) length += norm(sg.b - sg.a);
+    cell = length > 0.0 ? w * h / length : std::max(w, h);
+    cell = std::clamp(cell, std::max(w, h) / 256.0, std::max(w, h) / 4.0);
   }
   cell_ = cell;
   // A margin of half a cell keeps points on the outer walls strictly inside the grid.

@@ -24,6 +24,9 @@ void ReactiveOptions::validate() const {
   require(wander_deg >= 0 && std::isfinite(wander_deg), "wander_deg", wander_deg, ">= 0");
   require(wander_tau >= 1 && std::isfinite(wander_tau), "wander_tau", wander_tau, ">= 1");
   require(speed >= 0 && std::isfinite(speed), "speed", speed, ">= 0");
+  require(filter_steps >= 0 && std::isfinite(filter_steps), "filter_steps", filter_steps, ">= 0");
+  require(escape_steps >= 0, "escape_steps", escape_steps, ">= 0");
+  require(escape_turn_deg >= 0 && std::isfinite(escape_turn_deg), "escape_turn_deg", escape_turn_deg, ">= 0");
 }
 
 ReactiveOptions ee_teacher() {
@@ -36,7 +39,9 @@ ReactiveOptions ts_teacher() { return ReactiveOptions{}; }
 
 ReactiveOptions explorer() {
   ReactiveOptions o;
-  o.wander_deg = 4.0;
+  o.wander_deg = 0.5;
+  o.noise_deg = 1.5;
+  o.filter_steps = 10.0;
   return o;
 }
 
@@ -55,6 +60,8 @@ void ReactiveController::reset(std::uint64_t seed) {
   rng_ = Rng(seed);
   wander_ = 0.0;
   side_ = rng_.sign();
+  primed_ = false;
+  escape_left_ = 0;
 }
 
 Action ReactiveController::act(const Observation& obs) {
@@ -62,18 +69,35 @@ Action ReactiveController::act(const Observation& obs) {
   if (n != sin_.size())
     throw InvalidArgument(fmt::format("reactive controller built for {} sensors got {} readings", sin_.size(), n));
   const bool colours = obs.colour.size() == n;
-  const auto yellow = [&](std::size_t i) {
-    return colours && obs.distance[i] < 1.0 && colour_from_code(obs.colour[i]) == Colour::Yellow;
-  };
+  // Readings the rule uses: raw, or smoothed (exponential moving average).
+  if (options_.filter_steps > 0) {
+    const double a = primed_ ? 1.0 / (1.0 + options_.filter_steps) : 1.0;
+    dist_.resize(n);
+    code_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      dist_[i] += a * (obs.distance[i] - dist_[i]);
+      if (colours) code_[i] += a * (obs.colour[i] - code_[i]);
+    }
+    primed_ = true;
+  } else {
+    dist_.assign(obs.distance.begin(), obs.distance.end());
+    if (colours) code_.assign(obs.colour.begin(), obs.colour.end());
+  }
+  const std::vector<double>& dist = dist_;
+  // Yellow readings, classified once (codes within 1/6 of yellow's 2/3).
+  yellow_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    yellow_[i] = colours && dist[i] < 1.0 && std::abs(code_[i] - colour_code(Colour::Yellow)) < 1.0 / 6.0;
+  const auto yellow = [&](std::size_t i) { return yellow_[i] != 0; };
   // The nearest target seen, if seeking.
   int target = -1;
   if (options_.seek_targets)
     for (std::size_t i = 0; i < n; ++i)
-      if (yellow(i) && (target < 0 || obs.distance[i] < obs.distance[static_cast<std::size_t>(target)])) target = static_cast<int>(i);
-  const double target_d = target >= 0 ? obs.distance[static_cast<std::size_t>(target)] : 1.0;
+      if (yellow(i) && (target < 0 || dist[i] < dist[static_cast<std::size_t>(target)])) target = static_cast<int>(i);
+  const double target_d = target >= 0 ? dist[static_cast<std::size_t>(target)] : 1.0;
   // Obstacle readings: a seeker ignores targets, and anything beyond the target it heads for.
   const auto obstacle = [&](std::size_t i) {
-    const double d = obs.distance[i];
+    const double d = dist[i];
     if (options_.seek_targets && yellow(i)) return 1.0;
     if (target >= 0 && d > target_d) return 1.0;
     return d;
@@ -93,6 +117,15 @@ Action ReactiveController::act(const Observation& obs) {
   const double block = std::max(0.0, 1.0 - front / options_.front_range);
   double turn = target >= 0 ? options_.seek_gain * angle_deg_[static_cast<std::size_t>(target)] : options_.open_gain_deg * open;
   turn += -options_.near_gain_deg * near + options_.front_gain_deg * side_ * block * block;
+  if (obs.collided && options_.escape_steps > 0) {
+    escape_left_ = options_.escape_steps;
+    escape_dir_ = std::abs(near) > 1e-3 ? (near > 0 ? -1.0 : 1.0) : side_;
+  }
+  terms_.escaping = escape_left_ > 0;
+  if (escape_left_ > 0) {
+    --escape_left_;
+    turn = escape_dir_ * options_.escape_turn_deg;
+  }
   if (options_.wander_deg > 0) {
     // Ornstein-Uhlenbeck with stationary std wander_deg.
     const double a = std::exp(-1.0 / options_.wander_tau);
@@ -100,6 +133,11 @@ Action ReactiveController::act(const Observation& obs) {
     turn += wander_;
   }
   if (options_.noise_deg > 0) turn += options_.noise_deg * rng_.normal();
+  terms_.open = open;
+  terms_.near = near;
+  terms_.front = front;
+  terms_.target = target;
+  terms_.turn = turn;
   return {turn, options_.speed};
 }
 

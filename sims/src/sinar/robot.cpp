@@ -46,7 +46,7 @@ RobotOptions sinar3() {
 
 RobotOptions sinar_ch4() {
   RobotOptions o;
-  o.noise = {0.2, 0.2};
+  o.noise = {0.2, 0.01};
   return o;
 }
 

@@ -42,6 +42,7 @@ struct Box {
     return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y;
   }
   bool contains(Vec2 p) const noexcept { return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y; }
+  Vec2 centre() const noexcept { return {0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y)}; }
 };
 
 // Position and heading of a body in the world frame.

@@ -16,8 +16,8 @@ namespace rcnav::sims {
 class SegmentGrid {
  public:
   SegmentGrid() = default;
-  // `cell` <= 0 picks a cell size from the number of segments and the size of `bounds`
-  // (the grid is extended to cover every segment).
+  // `cell` <= 0 picks a cell size of about area / total wall length, so that a cell holds
+  // about one segment (the grid is extended to cover every segment).
   SegmentGrid(std::vector<Segment> segments, Box bounds, double cell);
 
   static constexpr double kMiss = std::numeric_limits<double>::infinity();

@@ -20,6 +20,11 @@
 //                        reading), and only obstacles nearer than that target repel.
 // Colour classes are read from the (noisy) colour codes; robots without colour sensors see
 // no targets. The same rule with wander and TS mode is the explorer of chapters 4, 6, 7.
+// After a collision (Observation::collided) it escapes: for escape_steps steps it turns at
+// escape_turn_deg per step away from the nearest obstacles (toward `side` if unclear).
+// With heavy sensor noise (Table 4.1: N(0, 60 d.u.)) the rule runs on readings smoothed by
+// an exponential moving average over filter_steps steps (0 = raw readings); the robot's
+// recorded readings stay raw.
 #include <cstdint>
 #include <vector>
 
@@ -42,6 +47,9 @@ struct ReactiveOptions {
   double wander_deg = 0.0;          // std of the slow turn bias (0 = none)
   double wander_tau = 300.0;        // its correlation time, steps
   double speed = 0.28;              // commanded speed (used by SINAR 2/3 robots only)
+  double filter_steps = 0.0;        // time constant of the reading filter, steps (0 = none)
+  int escape_steps = 10;            // steps of turning away after a collision
+  double escape_turn_deg = 9.0;
   void validate() const;
 };
 
@@ -49,12 +57,21 @@ ReactiveOptions ee_teacher();  // chapter 3 EE: explore, avoid obstacles and tar
 ReactiveOptions ts_teacher();  // chapter 3 TS: seek targets, avoid obstacles
 ReactiveOptions explorer();    // chapters 4, 6, 7: TS with wander, for S3-S7
 
+// The terms of the rule at the last step, for controllers that build on it.
+struct ReactiveTerms {
+  double open = 0.0, near = 0.0, front = 1.0;
+  int target = -1;        // sensor index of the target sought, -1 if none
+  bool escaping = false;  // turning away after a collision
+  double turn = 0.0;      // the command returned (degrees)
+};
+
 class ReactiveController final : public Controller {
  public:
   ReactiveController(const RaySensorArray& sensors, ReactiveOptions options);
   void reset(std::uint64_t seed) override;
   Action act(const Observation& obs) override;
   const ReactiveOptions& options() const noexcept { return options_; }
+  const ReactiveTerms& last_terms() const noexcept { return terms_; }
 
  private:
   ReactiveOptions options_;
@@ -64,6 +81,12 @@ class ReactiveController final : public Controller {
   Rng rng_{0};
   double wander_ = 0.0;
   double side_ = 1.0;
+  std::vector<double> dist_, code_;  // filtered readings
+  std::vector<std::uint8_t> yellow_;
+  bool primed_ = false;
+  ReactiveTerms terms_;
+  int escape_left_ = 0;
+  double escape_dir_ = 1.0;
 };
 
 }  // namespace rcnav::sims::sinar

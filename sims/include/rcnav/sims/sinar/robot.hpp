@@ -49,7 +49,10 @@ struct RobotOptions {
 RobotOptions sinar1();     // 17 + 17 sensors, N(0, 3 d.u.), speed 0.28 (chapter 3 RECNA)
 RobotOptions sinar2();     // 3 + 3 sensors, N(0, 15 d.u.), speed in [0, 17], T-maze actuator noise
 RobotOptions sinar3();     // 7 + 7 sensors, otherwise as sinar2
-RobotOptions sinar_ch4();  // 17 sensors, N(0, 60 d.u.) (Table 4.1), speed 0.28 (chapters 4, 6, 7)
+// 17 sensors, distance noise N(0, 60 d.u.) (Table 4.1), speed 0.28 (chapters 4, 6, 7). Table
+// 4.1 lists no colour sensors (those chapters use distances only): their noise stays at
+// Table 3.1's 0.01, since 0.2 on codes 1/3 apart would make colours meaningless.
+RobotOptions sinar_ch4();
 
 class SinarSim final : public RobotSim {
  public:
