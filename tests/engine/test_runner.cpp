@@ -1,0 +1,174 @@
+// Closed loop: free run with output feedback, forcing a subset of outputs (GRC mixed mode),
+// starting from a given state, batches equal single runs.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "rcnav/engine/esn.hpp"
+#include "rcnav/engine/metrics.hpp"
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/random.hpp"
+
+using namespace rcnav;
+using namespace rcnav::engine;
+
+namespace {
+
+MatrixXd random_matrix(Index rows, Index cols, std::uint64_t seed) {
+  Rng rng(seed);
+  MatrixXd m(rows, cols);
+  for (Index i = 0; i < rows; ++i)
+    for (Index j = 0; j < cols; ++j) m(i, j) = rng.uniform(-1.0, 1.0);
+  return m;
+}
+
+MatrixXd sine(Index rows, Index offset = 0) {
+  MatrixXd y(rows, 1);
+  for (Index t = 0; t < rows; ++t) y(t, 0) = 0.5 * std::sin(2.0 * M_PI * static_cast<double>(t + offset) / 25.0);
+  return y;
+}
+
+// A pattern generator without inputs (chapter 6 "dreaming"): y_t = 0.5 sin(2 pi t / 25).
+Esn sine_generator() {
+  ReservoirSpec s;
+  s.size = 60;
+  s.spectral_radius = 0.9;
+  s.feedback = true;
+  s.feedback_fraction = 1.0;
+  s.feedback_scaling = 1.0;
+  s.noise_variance = 1e-8;  // state noise (2.20) stabilises the closed loop
+  s.ridge = 1e-8;
+  s.warmup = 100;
+  s.readout_input = false;
+  Esn esn = Esn::generate(s, 0, 1);
+  const MatrixXd none(600, 0);
+  train(esn, none, sine(600));
+  return esn;
+}
+
+}  // namespace
+
+TEST_CASE("a trained generator continues the sine in free run from its situated state", "[runner]") {
+  const Esn esn = sine_generator();
+  // Teacher-forced (situated) phase over the training signal, then free run.
+  EsnRunner runner(esn);
+  OutputForcing forced{{true}, MatrixXd(1, 1)};
+  const MatrixXd teach = sine(600);
+  const MatrixXd u(0, 1);
+  for (Index t = 0; t < 600; ++t) {
+    forced.values(0, 0) = teach(t, 0);
+    runner.step(u, forced);
+  }
+  MatrixXd free(200, 1);
+  for (Index t = 0; t < 200; ++t) free(t, 0) = runner.step(u)(0, 0);
+  const double e = nmse(free, sine(200, 600))(0);
+  INFO("free-run NMSE " << e);
+  CHECK(e < 0.05);
+
+  // run() from the same state gives the same outputs.
+  EsnRunner again(esn);
+  for (Index t = 0; t < 600; ++t) {
+    forced.values(0, 0) = teach(t, 0);
+    again.step(u, forced);
+  }
+  RunOptions o;
+  o.steps = 200;
+  o.start_state = again.state();
+  o.start_feedback = again.feedback();
+  CHECK(run(esn, {}, o)[0] == free);
+}
+
+TEST_CASE("forcing a subset of outputs feeds back forced values for those, predictions for the rest", "[runner]") {
+  ReservoirSpec s;
+  s.size = 12;
+  s.feedback = true;
+  s.feedback_fraction = 1.0;
+  s.readout_output = true;  // y_prev also enters z: checks what is fed back exactly
+  s.warmup = 5;
+  Esn esn = Esn::generate(s, 1, 2);
+  train(esn, random_matrix(80, 1, 1), random_matrix(80, 2, 2));
+  const MatrixXd U = random_matrix(20, 1, 3), truth = random_matrix(20, 2, 4);
+
+  EsnRunner runner(esn);
+  OutputForcing f{{true, false}, MatrixXd::Zero(2, 1)};
+  MatrixXd prev_pred = MatrixXd::Zero(2, 1);
+  for (Index t = 0; t < 20; ++t) {
+    f.values(0, 0) = truth(t, 0);
+    const MatrixXd y = runner.step(U.row(t).transpose(), f);
+    // Fed back: output 0 forced to the truth, output 1 the prediction.
+    CHECK(runner.feedback()(0, 0) == truth(t, 0));
+    CHECK(runner.feedback()(1, 0) == y(1, 0));
+    // z holds the feedback of the previous step.
+    const ReadoutLayout l = esn.layout();
+    CHECK(runner.extended_state()(l.output_offset(), 0) == (t > 0 ? truth(t - 1, 0) : 0.0));
+    CHECK(runner.extended_state()(l.output_offset() + 1, 0) == prev_pred(1, 0));
+    prev_pred = y;
+  }
+  // run() with the same mask and values gives the same outputs.
+  RunOptions o;
+  o.forced = {true, false};
+  const MatrixXd values = truth;
+  o.forced_values = std::span<const MatrixXd>(&values, 1);
+  const MatrixXd via_run = run(esn, std::span<const MatrixXd>(&U, 1), o)[0];
+  CHECK(via_run.row(19) == prev_pred.transpose());
+}
+
+TEST_CASE("batched free runs equal single runs; reset and set_state", "[runner]") {
+  ReservoirSpec s;
+  s.size = 20;
+  s.feedback = true;
+  s.warmup = 5;
+  Esn esn = Esn::generate(s, 2, 1);
+  train(esn, random_matrix(100, 2, 1), random_matrix(100, 1, 2));
+  const std::vector<MatrixXd> inputs{random_matrix(30, 2, 5), random_matrix(30, 2, 6), random_matrix(11, 2, 7)};
+  const auto batched = run(esn, inputs);
+  for (std::size_t k = 0; k < inputs.size(); ++k) CHECK(batched[k].isApprox(predict(esn, inputs[k]), 1e-12));
+
+  EsnRunner r(esn, 2);
+  MatrixXd u = random_matrix(2, 2, 8);
+  r.step(u);
+  CHECK_FALSE(r.state().isZero());
+  r.reset();
+  CHECK(r.state().isZero());
+  CHECK(r.feedback().isZero());
+  const MatrixXd x0 = random_matrix(20, 2, 9);
+  r.set_state(x0);
+  CHECK(r.state() == x0);
+  CHECK_THROWS_AS(r.set_state(random_matrix(20, 3, 9)), InvalidArgument);
+  CHECK_THROWS_AS(r.step(random_matrix(3, 2, 1)), InvalidArgument);
+  CHECK_THROWS_AS(r.step(u, OutputForcing{{true, true}, MatrixXd::Zero(1, 2)}), InvalidArgument);
+}
+
+TEST_CASE("float models run close to their double twins", "[runner]") {
+  ReservoirSpec s;
+  s.size = 30;
+  s.warmup = 10;
+  Esn d = Esn::generate(s, 2, 1);
+  s.precision = Precision::Float;
+  Esn f = Esn::generate(s, 2, 1);
+  const MatrixXd U = random_matrix(150, 2, 1), Y = random_matrix(150, 1, 2);
+  train(d, U, Y);
+  train(f, U, Y);
+  const MatrixXd V = random_matrix(50, 2, 3);
+  const MatrixXd pd = predict(d, V), pf = predict(f, V);
+  CHECK((pd - pf).cwiseAbs().maxCoeff() < 1e-3);
+  CHECK(pd != pf);  // really computed in float
+}
+
+TEST_CASE("run upsamples back to the original rate on request", "[runner]") {
+  ReservoirSpec s;
+  s.size = 10;
+  s.downsample = 3;
+  s.warmup = 2;
+  Esn esn = Esn::generate(s, 1, 1);
+  train(esn, random_matrix(90, 1, 1), random_matrix(90, 1, 2));
+  const MatrixXd V = random_matrix(31, 1, 3);
+  const MatrixXd low = predict(esn, V);
+  CHECK(low.rows() == 11);
+  RunOptions o;
+  o.upsample = true;
+  const MatrixXd high = predict(esn, V, o);
+  REQUIRE(high.rows() == 31);
+  CHECK(high.row(4) == low.row(1));
+  CHECK(high.row(30) == low.row(10));
+}
