@@ -40,10 +40,10 @@ MatrixXd Readout::predict_rows(const Eigen::Ref<const MatrixXd>& Z_rows) const {
   if (Z_rows.cols() != features())
     throw InvalidArgument(fmt::format("z: {} columns, the readout has {} features", Z_rows.cols(),
                                       features()));
-  MatrixXd Yt(outputs(), Z_rows.rows());
-  linear(Z_rows.transpose(), Yt);
-  postprocess_columns(Yt);
-  return Yt.transpose();
+  MatrixXd Y = Z_rows * weights.transpose();  // T x n_o, no transposed copy of Z
+  if (function != OutputFunction::Identity)
+    for (Index t = 0; t < Y.rows(); ++t) detail::apply_output_function(Y.row(t), function, threshold);
+  return Y;
 }
 
 void TrainingSums::merge(const TrainingSums& other) {

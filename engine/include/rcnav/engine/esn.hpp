@@ -114,7 +114,8 @@ struct HarvestOptions {
 // Runs each sequence from x = 0 (teacher-forced when `teacher` is given; required when
 // esn.needs_teacher()). inputs[s] is T_s x n_i; teacher[s] T_s x n_o. Returns the states,
 // one matrix per sequence, rows aligned with the (downsampled) input rows. Sequences of equal
-// length are run together as one batch; results equal separate runs.
+// length are run together as one batch (up to 32 columns); results equal separate runs up to
+// rounding (a batched matrix product sums in another order than a matrix-vector product).
 std::vector<MatrixXd> harvest(const Esn& esn, std::span<const MatrixXd> inputs,
                               std::span<const MatrixXd> teacher = {},
                               const HarvestOptions& options = {});
