@@ -2,7 +2,8 @@
 // E5, driven by the Left Braitenberg attractor, in a single world and in 64 independent
 // worlds stepped in parallel (TBB, one ODE world and space each), on ODE physics and in
 // kinematic mode. Target (issue #6): >= 50,000 physics steps per second per core. Results
-// are in BENCHMARKS.md and docs/epuck.md.
+// are in docs/epuck.md. Rates of the single-world runs are per second of the thread's CPU
+// time (Google Benchmark's default).
 #include <benchmark/benchmark.h>
 #include <tbb/parallel_for.h>
 
@@ -69,7 +70,10 @@ void BM_EpuckParallel64(benchmark::State& state) {
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
   state.counters["threads"] = rcnav::thread_count();
 }
+// Rates per second of wall time, and per second of CPU time summed over all threads (the
+// throughput of one core, robust to other processes sharing the machine).
 BENCHMARK(BM_EpuckParallel64)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EpuckParallel64)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
 
