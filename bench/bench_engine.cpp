@@ -12,6 +12,7 @@
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/readout.hpp"
 #include "rcnav/kernels/random.hpp"
+#include "rcnav/kernels/threading.hpp"
 
 using namespace rcnav;
 using namespace rcnav::engine;
@@ -41,8 +42,10 @@ MatrixXd uniform(Index rows, Index cols, std::uint64_t seed) {
   return m;
 }
 
+// Arguments: T, n_r, threads (OpenMP threads inside the reservoir step and Gram products).
 void BM_TrainStreaming(benchmark::State& state) {
   const Index T = state.range(0), n_r = state.range(1);
+  set_thread_count(static_cast<int>(state.range(2)));
   ReservoirSpec spec;
   spec.size = n_r;
   spec.input_fraction = 0.3;
@@ -62,12 +65,19 @@ void BM_TrainStreaming(benchmark::State& state) {
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(T), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["samples"] = static_cast<double>(report.samples);
 }
-BENCHMARK(BM_TrainStreaming)->Args({500000, 400})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_TrainStreaming)
+    ->Args({500000, 400, 1})
+    ->Args({500000, 400, 2})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 // B sequences of 5,000 steps through one 500-unit reservoir, as one batch (peer figure:
 // 64 x 5,000 x 500 units in 1.4 s in a vectorised Python library).
+// Arguments: B, float (0/1), threads.
 void BM_HarvestBatch(benchmark::State& state) {
   const Index B = state.range(0), T = 5000;
+  set_thread_count(static_cast<int>(state.range(2)));
   ReservoirSpec spec;
   spec.size = 500;
   spec.precision = state.range(1) ? Precision::Float : Precision::Double;
@@ -81,10 +91,19 @@ void BM_HarvestBatch(benchmark::State& state) {
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(B * T), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_HarvestBatch)->Args({64, 0})->Args({64, 1})->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_HarvestBatch)
+    ->Args({64, 0, 1})
+    ->Args({64, 1, 1})
+    ->Args({64, 0, 2})
+    ->Args({64, 1, 2})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 // One closed-loop step (feedback and readout) of a 400-unit model, as a controller would.
+// Arguments: n_r, threads.
 void BM_ClosedLoopStep(benchmark::State& state) {
+  set_thread_count(static_cast<int>(state.range(1)));
   ReservoirSpec spec;
   spec.size = state.range(0);
   spec.feedback = true;
@@ -97,7 +116,13 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(runner.step(u).data());
   state.counters["steps_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_ClosedLoopStep)->Arg(400)->Arg(800)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_ClosedLoopStep)
+    ->Args({400, 1})
+    ->Args({400, 2})
+    ->Args({800, 1})
+    ->Args({800, 2})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 }  // namespace
 

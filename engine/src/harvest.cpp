@@ -15,6 +15,9 @@ namespace {
 
 // Sequences of equal length run as one batch of at most this many columns.
 constexpr std::size_t kMaxBatch = 32;
+// Block buffers of one batch hold at most this many values (32 MiB): rows per block shrink
+// for wide batches.
+constexpr Index kBlockBudget = Index{1} << 22;
 
 // One sequence at the reservoir rate: the caller's matrices when no conversion is needed
 // (no copy of a long series), else owned downsampled copies.
@@ -48,7 +51,8 @@ void drive_batch(const Esn& esn, const kernels::ReservoirOperator<T>& op,
     for (const Sequence* s : batch) ids.push_back(options.first_sequence + s->index);
     stepper.enable_noise(std::sqrt(esn.spec().noise_variance), noise_seed(esn.spec()), ids);
   }
-  const Index rows = std::min(block_rows, length);
+  const Index rows =
+      std::min({block_rows, length, std::max<Index>(1, kBlockBudget / (B * std::max<Index>(1, n_z)))});
   std::vector<MatrixXd> blocks(static_cast<std::size_t>(B), MatrixXd(rows, n_z));
   Index block_start = 0;
   for (Index t = 0; t < length; ++t) {
