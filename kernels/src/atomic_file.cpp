@@ -46,19 +46,30 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
   // Unique within the process (counter) and between processes (pid); hidden, so a glob on
   // "*.npy" does not pick up a half-written file.
   static std::atomic<unsigned long> counter{0};
-  const std::string name = "." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                           std::to_string(counter.fetch_add(1));
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
+  std::string name(".");
+  name += path.filename().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  name += '-';
+  name += std::to_string(counter.fetch_add(1));
   return path.parent_path() / name;
 }
 
 }  // namespace
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
+  write_file_atomically(path, {contents});
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::initializer_list<std::string_view> pieces) {
   if (path.filename().empty()) throw IoError("cannot write " + path.string() + ": not a file name");
   const std::filesystem::path tmp = temporary_beside(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) io_fail("write", path, errno);
-  int err = write_all(fd, contents);
+  int err = 0;
+  for (const std::string_view piece : pieces)
+    if (err == 0) err = write_all(fd, piece);
   if (err == 0 && ::fsync(fd) != 0) err = errno;
   if (::close(fd) != 0 && err == 0) err = errno;
   if (err == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;

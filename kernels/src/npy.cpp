@@ -242,34 +242,132 @@ std::vector<double> fortran_to_c(const std::vector<double>& f, const std::vector
   return c;
 }
 
-std::string read_whole_file(const std::filesystem::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw IoError("cannot open " + path.string() + ": " + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || S_ISDIR(st.st_mode)) {
-    const int err = S_ISDIR(st.st_mode) ? EISDIR : errno;
-    ::close(fd);
-    throw IoError("cannot read " + path.string() + ": " + std::strerror(err));
-  }
-  std::string bytes;
-  bytes.resize(static_cast<std::size_t>(st.st_size));
-  std::size_t got = 0;
-  while (true) {
-    if (got == bytes.size()) bytes.resize(bytes.size() + 65536);  // file grew, or st_size 0
-    const ssize_t r = ::read(fd, bytes.data() + got, bytes.size() - got);
-    if (r < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      throw IoError("cannot read " + path.string() + ": " + std::strerror(err));
-    }
-    if (r == 0) break;
-    got += static_cast<std::size_t>(r);
-  }
-  ::close(fd);
-  bytes.resize(got);
-  return bytes;
+// --- header ---------------------------------------------------------------------------
+
+struct Header {
+  std::vector<std::size_t> shape;
+  Dtype dtype{Kind::F8, 8};
+  std::string descr;
+  bool fortran = false;
+  std::size_t data_offset = 0;  // bytes before the data
+  std::size_t count = 0;        // number of elements
+  std::size_t data_bytes = 0;
+};
+
+// From the first bytes of a file: the number of bytes up to the end of the header dict.
+// Checks the magic string, the version and that the length field is present.
+std::size_t header_size(std::string_view start, std::size_t file_size, const std::string& name) {
+  if (start.size() < kMagicSize || start.substr(0, kMagicSize) != std::string_view(kMagic, kMagicSize))
+    fail(name, "not a .npy file (bad magic string)");
+  if (start.size() < 8) fail(name, "truncated .npy file (no version)");
+  const int major = static_cast<unsigned char>(start[6]);
+  if (major < 1 || major > 3)
+    fail(name, "unsupported .npy format version " + std::to_string(major) + "." +
+                   std::to_string(static_cast<unsigned char>(start[7])));
+  const std::size_t prefix = major == 1 ? 10 : 12;
+  if (start.size() < prefix) fail(name, "truncated .npy file (no header length)");
+  const std::size_t header_len = read_le(start.data() + 8, prefix - 8);
+  if (file_size < prefix + header_len)
+    fail(name, "truncated .npy file (header of " + std::to_string(header_len) + " bytes, file has " +
+                   std::to_string(file_size) + " bytes)");
+  return prefix + header_len;
 }
+
+// `head` holds the first header_size() bytes; `file_size` is the size of the whole file.
+Header parse_header(std::string_view head, std::size_t file_size, const std::string& name) {
+  const std::size_t prefix = head[6] == 1 ? 10 : 12;
+  const auto dict = HeaderParser(head.substr(prefix), name).parse_dict();
+  auto field = [&](const char* key, HeaderValue::Kind kind) -> const HeaderValue& {
+    const auto it = dict.find(key);
+    if (it == dict.end()) fail(name, std::string("malformed .npy header (no '") + key + "')");
+    if (it->second.kind != kind) fail(name, std::string("malformed .npy header ('") + key + "' has the wrong type)");
+    return it->second;
+  };
+  Header h;
+  h.descr = field("descr", HeaderValue::Kind::String).text;
+  h.fortran = field("fortran_order", HeaderValue::Kind::Bool).flag;
+  h.shape = field("shape", HeaderValue::Kind::Shape).shape;
+  if (dict.size() != 3) fail(name, "malformed .npy header (keys other than descr, fortran_order, shape)");
+  const auto dtype = parse_dtype(h.descr);
+  if (!dtype)
+    fail(name, "unsupported dtype '" + h.descr + "' (supported: little-endian f8 f4 i8 i4 i2 i1 u8 u4 u2 u1 b1)");
+  h.dtype = *dtype;
+  const auto count = checked_product(h.shape);
+  if (!count || *count > std::numeric_limits<std::size_t>::max() / h.dtype.itemsize)
+    fail(name, "shape " + shape_string(h.shape) + " is too large");
+  h.count = *count;
+  h.data_bytes = h.count * h.dtype.itemsize;
+  h.data_offset = head.size();
+  const std::size_t have = file_size - h.data_offset;
+  if (have < h.data_bytes)
+    fail(name, "truncated .npy file (shape " + shape_string(h.shape) + " of '" + h.descr + "' needs " +
+                   std::to_string(h.data_bytes) + " data bytes, file has " + std::to_string(have) + ")");
+  if (have > h.data_bytes)
+    fail(name, "corrupt .npy file (" + std::to_string(have - h.data_bytes) + " bytes after the data of shape " +
+                   shape_string(h.shape) + ")");
+  return h;
+}
+
+// The array of a parsed header from its raw little-endian data.
+Array convert(const Header& h, const char* data) {
+  Array out;
+  out.shape = h.shape;
+  out.data.resize(h.count);
+  if (h.dtype.kind == Kind::F8) {
+    if (h.count > 0) std::memcpy(out.data.data(), data, h.data_bytes);
+  } else {
+    for (std::size_t k = 0; k < h.count; ++k) out.data[k] = read_element(h.dtype.kind, data + k * h.dtype.itemsize);
+  }
+  if (h.fortran) out.data = fortran_to_c(out.data, out.shape);
+  return out;
+}
+
+// --- file reading ---------------------------------------------------------------------
+
+class ReadFile {
+ public:
+  explicit ReadFile(const std::filesystem::path& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw IoError("cannot open " + path.string() + ": " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) fail_io(errno);
+    if (S_ISDIR(st.st_mode)) fail_io(EISDIR);
+    size_ = static_cast<std::size_t>(st.st_size);
+  }
+  ~ReadFile() { ::close(fd_); }
+  ReadFile(const ReadFile&) = delete;
+  ReadFile& operator=(const ReadFile&) = delete;
+
+  std::size_t size() const noexcept { return size_; }
+  // Reads up to n bytes at `offset` into dst; returns the number read (short only at the
+  // end of the file).
+  std::size_t read_at(std::size_t offset, char* dst, std::size_t n) {
+    std::size_t got = 0;
+    while (got < n) {
+      const ssize_t r = ::pread(fd_, dst + got, n - got, static_cast<off_t>(offset + got));
+      if (r < 0) {
+        if (errno == EINTR) continue;
+        fail_io(errno);
+      }
+      if (r == 0) break;
+      got += static_cast<std::size_t>(r);
+    }
+    return got;
+  }
+  // Reads exactly n bytes (fewer: the file shrank while being read).
+  void read_exactly_at(std::size_t offset, char* dst, std::size_t n) {
+    if (read_at(offset, dst, n) != n)
+      throw InvalidArgument(path_.string() + ": truncated .npy file (the file shrank while being read)");
+  }
+
+ private:
+  [[noreturn]] void fail_io(int err) {
+    throw IoError("cannot read " + path_.string() + ": " + std::strerror(err));
+  }
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::size_t size_ = 0;
+};
 
 std::string header_text(const std::vector<std::size_t>& shape, StoredType type) {
   return std::string("{'descr': '") + (type == StoredType::Float32 ? "<f4" : "<f8") +
@@ -295,63 +393,15 @@ std::string shape_string(const std::vector<std::size_t>& shape) {
 }
 
 Array decode(std::string_view bytes, const std::string& name) {
-  if (bytes.size() < kMagicSize || bytes.substr(0, kMagicSize) != std::string_view(kMagic, kMagicSize))
-    fail(name, "not a .npy file (bad magic string)");
-  if (bytes.size() < 8) fail(name, "truncated .npy file (no version)");
-  const int major = static_cast<unsigned char>(bytes[6]);
-  if (major < 1 || major > 3)
-    fail(name, "unsupported .npy format version " + std::to_string(major) + "." +
-                   std::to_string(static_cast<unsigned char>(bytes[7])));
-  const std::size_t len_bytes = major == 1 ? 2 : 4;
-  const std::size_t prefix = 8 + len_bytes;
-  if (bytes.size() < prefix) fail(name, "truncated .npy file (no header length)");
-  const std::size_t header_len = read_le(bytes.data() + 8, len_bytes);
-  if (bytes.size() < prefix + header_len)
-    fail(name, "truncated .npy file (header of " + std::to_string(header_len) + " bytes, file has " +
-                   std::to_string(bytes.size()) + " bytes)");
-  const auto dict = HeaderParser(bytes.substr(prefix, header_len), name).parse_dict();
-
-  auto field = [&](const char* key, HeaderValue::Kind kind) -> const HeaderValue& {
-    const auto it = dict.find(key);
-    if (it == dict.end()) fail(name, std::string("malformed .npy header (no '") + key + "')");
-    if (it->second.kind != kind) fail(name, std::string("malformed .npy header ('") + key + "' has the wrong type)");
-    return it->second;
-  };
-  const HeaderValue& descr = field("descr", HeaderValue::Kind::String);
-  const HeaderValue& fortran = field("fortran_order", HeaderValue::Kind::Bool);
-  const HeaderValue& shape = field("shape", HeaderValue::Kind::Shape);
-  if (dict.size() != 3) fail(name, "malformed .npy header (keys other than descr, fortran_order, shape)");
-
-  const auto dtype = parse_dtype(descr.text);
-  if (!dtype)
-    fail(name, "unsupported dtype '" + descr.text +
-                   "' (supported: little-endian f8 f4 i8 i4 i2 i1 u8 u4 u2 u1 b1)");
-  const auto count = checked_product(shape.shape);
-  if (!count || *count > std::numeric_limits<std::size_t>::max() / dtype->itemsize)
-    fail(name, "shape " + shape_string(shape.shape) + " is too large");
-  const std::size_t data_bytes = *count * dtype->itemsize;
-  const std::size_t have = bytes.size() - prefix - header_len;
-  if (have < data_bytes)
-    fail(name, "truncated .npy file (shape " + shape_string(shape.shape) + " of '" + descr.text + "' needs " +
-                   std::to_string(data_bytes) + " data bytes, file has " + std::to_string(have) + ")");
-  if (have > data_bytes)
-    fail(name, "corrupt .npy file (" + std::to_string(have - data_bytes) + " bytes after the data of shape " +
-                   shape_string(shape.shape) + ")");
-
-  Array out;
-  out.shape = shape.shape;
-  out.data.resize(*count);
-  const char* p = bytes.data() + prefix + header_len;
-  if (dtype->kind == Kind::F8) {
-    if (*count > 0) std::memcpy(out.data.data(), p, data_bytes);
-  } else {
-    for (std::size_t k = 0; k < *count; ++k) out.data[k] = read_element(dtype->kind, p + k * dtype->itemsize);
-  }
-  if (fortran.flag) out.data = fortran_to_c(out.data, out.shape);
-  return out;
+  const std::size_t head = header_size(bytes, bytes.size(), name);
+  const Header h = parse_header(bytes.substr(0, head), bytes.size(), name);
+  return convert(h, bytes.data() + h.data_offset);
 }
 
-std::string encode(const Array& array, StoredType type) {
+namespace {
+
+// Everything of the file before the data: magic, version, length and the padded dict.
+std::string encode_header(const Array& array, StoredType type) {
   const auto count = checked_product(array.shape);
   if (!count || *count != array.data.size())
     throw InvalidArgument("npy::encode: data has " + std::to_string(array.data.size()) +
@@ -372,29 +422,60 @@ std::string encode(const Array& array, StoredType type) {
   header.append(padded - total, ' ');
   header.push_back('\n');
   const std::size_t header_len = header.size();
-
-  const std::size_t itemsize = type == StoredType::Float32 ? 4 : 8;
   std::string out;
-  out.reserve(padded + *count * itemsize);
+  out.reserve(padded);
   out.append(kMagic, kMagicSize);
   out.push_back(static_cast<char>(major));
   out.push_back('\0');
   for (std::size_t i = 0; i < prefix - 8; ++i) out.push_back(static_cast<char>((header_len >> (8 * i)) & 0xff));
-  out += header;
-  const std::size_t start = out.size();
-  out.resize(start + *count * itemsize);
-  if (type == StoredType::Float64) {
-    if (*count > 0) std::memcpy(out.data() + start, array.data.data(), *count * 8);
-  } else {
-    for (std::size_t k = 0; k < *count; ++k) {
-      const float f = static_cast<float>(array.data[k]);
-      std::memcpy(out.data() + start + 4 * k, &f, 4);
-    }
+  return out + header;
+}
+
+std::string encode_float32(const Array& array) {
+  std::string out(array.data.size() * 4, '\0');
+  for (std::size_t k = 0; k < array.data.size(); ++k) {
+    const float f = static_cast<float>(array.data[k]);
+    std::memcpy(out.data() + 4 * k, &f, 4);
   }
   return out;
 }
 
-Array load(const std::filesystem::path& path) { return decode(read_whole_file(path), path.string()); }
+std::string_view float64_bytes(const Array& array) {
+  return {reinterpret_cast<const char*>(array.data.data()), array.data.size() * sizeof(double)};
+}
+
+}  // namespace
+
+std::string encode(const Array& array, StoredType type) {
+  std::string out = encode_header(array, type);
+  if (type == StoredType::Float32)
+    out += encode_float32(array);
+  else
+    out += float64_bytes(array);
+  return out;
+}
+
+Array load(const std::filesystem::path& path) {
+  // Header first, then the data straight into its final place: one pass over the data and
+  // no second copy of a large file in memory.
+  const std::string name = path.string();
+  ReadFile file(path);
+  std::string head(std::min<std::size_t>(file.size(), 12), '\0');
+  head.resize(file.read_at(0, head.data(), head.size()));
+  head.resize(header_size(head, file.size(), name));
+  file.read_exactly_at(0, head.data(), head.size());
+  const Header h = parse_header(head, file.size(), name);
+  if (h.dtype.kind == Kind::F8 && !h.fortran) {
+    Array out;
+    out.shape = h.shape;
+    out.data.resize(h.count);
+    file.read_exactly_at(h.data_offset, reinterpret_cast<char*>(out.data.data()), h.data_bytes);
+    return out;
+  }
+  std::string raw(h.data_bytes, '\0');
+  file.read_exactly_at(h.data_offset, raw.data(), raw.size());
+  return convert(h, raw.data());
+}
 
 MatrixXd to_matrix(const Array& array, const std::string& name) {
   if (array.shape.size() > 2)
@@ -416,7 +497,11 @@ Array from_matrix(const Eigen::Ref<const MatrixXd>& m) {
 MatrixXd load_matrix(const std::filesystem::path& path) { return to_matrix(load(path), path.string()); }
 
 void save(const std::filesystem::path& path, const Array& array, StoredType type) {
-  write_file_atomically(path, encode(array, type));
+  const std::string header = encode_header(array, type);
+  if (type == StoredType::Float32)
+    write_file_atomically(path, {header, encode_float32(array)});
+  else
+    write_file_atomically(path, {header, float64_bytes(array)});
 }
 
 void save(const std::filesystem::path& path, const Array& array) { save(path, array, StoredType::Float64); }
