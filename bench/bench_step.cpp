@@ -1,9 +1,10 @@
 // Reservoir step benchmarks: the fused step (single sequence and batched) over reservoir sizes,
 // densities and both precisions; the dense/CSR crossover; baselines (OpenBLAS, Eigen, std::tanh).
 // Numbers and the command lines to rerun them: docs/bench_step.md.
-// GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 intrinsics when Eigen
-// reduces vectors under -march=native (GCC bug 105593).
+// GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics when
+// Eigen reduces or transposes vectors under -march=native (GCC bug 105593).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <benchmark/benchmark.h>
 #include <cblas.h>
 #include <omp.h>
@@ -11,7 +12,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "rcnav/kernels/random.hpp"
@@ -249,4 +252,20 @@ BENCHMARK_TEMPLATE(BM_StdTanh, float);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// --rcnav_threads=N sets rcnav's thread count (default: all hardware threads).
+int main(int argc, char** argv) {
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg.starts_with("--rcnav_threads="))
+      rcnav::set_thread_count(std::atoi(argv[i] + 16));
+    else
+      argv[kept++] = argv[i];
+  }
+  argc = kept;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
