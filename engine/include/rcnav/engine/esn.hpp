@@ -122,9 +122,10 @@ std::vector<MatrixXd> harvest(const Esn& esn, std::span<const MatrixXd> inputs,
 MatrixXd harvest(const Esn& esn, const MatrixXd& inputs, const MatrixXd& teacher = MatrixXd(),
                  const HarvestOptions& options = {});
 
-// Streaming form: calls sink(sequence, first_row, z_block) with consecutive blocks of rows
-// of z (rows x n_z, reservoir rate, warm-up rows included) for one sequence at a time;
-// never holds more than block_rows rows per sequence. The block is only valid during the call.
+// Streaming form: calls sink(sequence, first_row, z_block) with blocks of rows of z (rows x
+// n_z, reservoir rate, warm-up rows included; x only unless options.extended). Each sequence's
+// blocks come in order; blocks of sequences batched together alternate. At most block_rows
+// rows per sequence are held (fewer for wide batches). The block is valid during the call.
 using StateSink = std::function<void(Index sequence, Index first_row,
                                      const Eigen::Ref<const MatrixXd>& z_block)>;
 void harvest_blocks(const Esn& esn, std::span<const MatrixXd> inputs,
@@ -142,8 +143,8 @@ struct OutputForcing {
   MatrixXd values;
 };
 
-// The mutable state of B runs of one model. Cheap to create; owns all its buffers, so a step
-// does not allocate.
+// The mutable state of B runs of one model. Cheap to create; owns its buffers and reuses them
+// from step to step (only Eigen's readout product for B > 1 may take scratch memory).
 class EsnRunner {
  public:
   explicit EsnRunner(const Esn& model, Index batch = 1);
