@@ -6,9 +6,9 @@
 // Physics mode (one ODE world and collision spaces per EpuckSim): a chassis body with two
 // motorised wheel hinges (velocity motors, bounded torque), two frictionless ball supports,
 // wheel-floor contacts with Coulomb friction (so wheels slip when pushing or accelerating
-// hard) and a collision circle of body_radius against the walls, which are zero-thickness
-// vertical quads built from the map's wall segments. Sensors are ODE rays at sensor height
-// against the static-wall space (dSpaceCollide2). The step is integrated with ODE's exact
+// hard) and a collision circle of body_radius against the walls, which are vertical boxes
+// 1 um thick on the map's wall segments. Sensors are ODE rays at sensor height against the
+// static-wall space (dSpaceCollide2). The step is integrated with ODE's exact
 // (Dantzig LCP) stepper dWorldStep in substeps of at most physics_dt: it is deterministic,
 // whereas dWorldQuickStep shuffles constraints with ODE's global, thread-shared random seed.
 //
@@ -28,7 +28,8 @@
 // Determinism: ODE is deterministic for the same sequence of calls; every random draw comes
 // from this object's Rng streams: derive_seed(seed, {1}) world, {2} sensor noise, {3} slip,
 // {4} camera. The same seed gives the same trajectory in any thread and with any number of
-// threads (each thread that steps an EpuckSim gets ODE's per-thread data automatically).
+// threads (each thread that steps an EpuckSim gets ODE's per-thread data automatically, and
+// each ODE world its own threading implementation: ODE's shared default is not thread-safe).
 #include <cstdint>
 #include <memory>
 #include <vector>
