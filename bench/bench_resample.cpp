@@ -3,6 +3,7 @@
 // GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <benchmark/benchmark.h>
 
 #include "rcnav/kernels/random.hpp"

@@ -1,6 +1,7 @@
 #include "rcnav/kernels/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -63,21 +64,41 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 }
 
 void write_file_atomically(const std::filesystem::path& path, std::initializer_list<std::string_view> pieces) {
+  AtomicFileWriter writer(path);
+  for (const std::string_view piece : pieces) writer.write(piece);
+  writer.commit();
+}
+
+AtomicFileWriter::AtomicFileWriter(const std::filesystem::path& path) : path_(path) {
   if (path.filename().empty()) throw IoError("cannot write " + path.string() + ": not a file name");
-  const std::filesystem::path tmp = temporary_beside(path);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) io_fail("write", path, errno);
+  tmp_ = temporary_beside(path);
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd_ < 0) io_fail("write", path_, errno);
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ < 0) return;  // committed (or never opened)
+  ::close(fd_);
+  ::unlink(tmp_.c_str());
+}
+
+void AtomicFileWriter::write(std::string_view piece) {
+  if (fd_ < 0) throw IoError("cannot write " + path_.string() + ": the file is already committed");
+  if (const int err = write_all(fd_, piece); err != 0) io_fail("write", path_, err);
+}
+
+void AtomicFileWriter::commit() {
+  if (fd_ < 0) throw IoError("cannot write " + path_.string() + ": the file is already committed");
   int err = 0;
-  for (const std::string_view piece : pieces)
-    if (err == 0) err = write_all(fd, piece);
-  if (err == 0 && ::fsync(fd) != 0) err = errno;
-  if (::close(fd) != 0 && err == 0) err = errno;
-  if (err == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
+  if (::fsync(fd_) != 0) err = errno;
+  if (::close(fd_) != 0 && err == 0) err = errno;
+  fd_ = -1;
+  if (err == 0 && ::rename(tmp_.c_str(), path_.c_str()) != 0) err = errno;
   if (err != 0) {
-    ::unlink(tmp.c_str());
-    io_fail("write", path, err);
+    ::unlink(tmp_.c_str());
+    io_fail("write", path_, err);
   }
-  sync_directory(path.parent_path());
+  sync_directory(path_.parent_path());
 }
 
 void append_line_durably(const std::filesystem::path& path, std::string_view line) {
@@ -86,15 +107,24 @@ void append_line_durably(const std::filesystem::path& path, std::string_view lin
   // Open without O_CREAT first, to learn whether the file is new (its directory entry then
   // needs an fsync too).
   bool created = false;
-  int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  int fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC);
   if (fd < 0 && errno == ENOENT) {
-    fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0666);
+    fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_CREAT | O_CLOEXEC, 0666);
     created = fd >= 0;
   }
   if (fd < 0) io_fail("append to", path, errno);
+  // A torn last line (a kill mid-write) must stay a line of its own, or the next record
+  // would be glued to it and lost with it: start with '\n' unless the file ends with one.
+  bool torn = false;
+  if (!created) {
+    struct stat st {};
+    char last = '\n';
+    if (::fstat(fd, &st) == 0 && st.st_size > 0 && ::pread(fd, &last, 1, st.st_size - 1) == 1) torn = last != '\n';
+  }
   // One write() call with O_APPEND: concurrent appenders never interleave within a line.
   std::string buffer;
-  buffer.reserve(line.size() + 1);
+  buffer.reserve(line.size() + 2);
+  if (torn) buffer.push_back('\n');
   buffer.append(line);
   buffer.push_back('\n');
   int err = write_all(fd, buffer);

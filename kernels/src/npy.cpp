@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -401,13 +402,8 @@ Array decode(std::string_view bytes, const std::string& name) {
 namespace {
 
 // Everything of the file before the data: magic, version, length and the padded dict.
-std::string encode_header(const Array& array, StoredType type) {
-  const auto count = checked_product(array.shape);
-  if (!count || *count != array.data.size())
-    throw InvalidArgument("npy::encode: data has " + std::to_string(array.data.size()) +
-                          " values, shape " + shape_string(array.shape) + " needs " +
-                          (count ? std::to_string(*count) : std::string("too many")));
-  std::string header = header_text(array.shape, type);
+std::string encode_header(const std::vector<std::size_t>& shape, StoredType type) {
+  std::string header = header_text(shape, type);
   // Version 1.0 stores the header length in 2 bytes; longer headers need version 2.0.
   std::size_t prefix = 10;
   std::size_t total = prefix + header.size() + 1;  // + the closing '\n'
@@ -430,6 +426,20 @@ std::string encode_header(const Array& array, StoredType type) {
   for (std::size_t i = 0; i < prefix - 8; ++i) out.push_back(static_cast<char>((header_len >> (8 * i)) & 0xff));
   return out + header;
 }
+
+// The same for an array, after checking that its data fits its shape.
+std::string encode_header(const Array& array, StoredType type) {
+  const auto count = checked_product(array.shape);
+  if (!count || *count != array.data.size())
+    throw InvalidArgument("npy::encode: data has " + std::to_string(array.data.size()) +
+                          " values, shape " + shape_string(array.shape) + " needs " +
+                          (count ? std::to_string(*count) : std::string("too many")));
+  return encode_header(array.shape, type);
+}
+
+// Rows per block when converting between row-major file data and column-major matrices:
+// about 1 MiB at a time, so large matrices never need a second full-size buffer.
+Index rows_per_block(Index cols) { return std::max<Index>(1, (Index{1} << 17) / std::max<Index>(1, cols)); }
 
 std::string encode_float32(const Array& array) {
   std::string out(array.data.size() * 4, '\0');
@@ -455,16 +465,18 @@ std::string encode(const Array& array, StoredType type) {
   return out;
 }
 
-Array load(const std::filesystem::path& path) {
-  // Header first, then the data straight into its final place: one pass over the data and
-  // no second copy of a large file in memory.
-  const std::string name = path.string();
-  ReadFile file(path);
+namespace {
+
+// Reads and parses the header of an open file.
+Header read_header(ReadFile& file, const std::string& name) {
   std::string head(std::min<std::size_t>(file.size(), 12), '\0');
   head.resize(file.read_at(0, head.data(), head.size()));
   head.resize(header_size(head, file.size(), name));
   file.read_exactly_at(0, head.data(), head.size());
-  const Header h = parse_header(head, file.size(), name);
+  return parse_header(head, file.size(), name);
+}
+
+Array read_array(ReadFile& file, const Header& h) {
   if (h.dtype.kind == Kind::F8 && !h.fortran) {
     Array out;
     out.shape = h.shape;
@@ -475,6 +487,42 @@ Array load(const std::filesystem::path& path) {
   std::string raw(h.data_bytes, '\0');
   file.read_exactly_at(h.data_offset, raw.data(), raw.size());
   return convert(h, raw.data());
+}
+
+}  // namespace
+
+Array load(const std::filesystem::path& path) {
+  // Header first, then the data straight into its final place: one pass over the data and
+  // no second copy of a large file in memory.
+  ReadFile file(path);
+  return read_array(file, read_header(file, path.string()));
+}
+
+MatrixXd load_matrix(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  ReadFile file(path);
+  const Header h = read_header(file, name);
+  if (h.shape.size() > 2) fail(name, "expected a 1-D or 2-D array, got shape " + shape_string(h.shape));
+  if (h.dtype.kind != Kind::F8) return to_matrix(read_array(file, h), name);
+  const Index rows = h.shape.empty() ? 1 : static_cast<Index>(h.shape[0]);
+  const Index cols = h.shape.size() == 2 ? static_cast<Index>(h.shape[1]) : 1;
+  MatrixXd m(rows, cols);
+  if (h.fortran || cols == 1 || rows == 1) {
+    // The file already holds the column-major layout: read it in place.
+    file.read_exactly_at(h.data_offset, reinterpret_cast<char*>(m.data()), h.data_bytes);
+    return m;
+  }
+  // C order: blocks of rows through a small row-major buffer.
+  const Index block = rows_per_block(cols);
+  RowMajorMatrixX<double> buffer;
+  for (Index r = 0; r < rows; r += block) {
+    const Index n = std::min(block, rows - r);
+    buffer.resize(n, cols);
+    const std::size_t offset = h.data_offset + static_cast<std::size_t>(r * cols) * sizeof(double);
+    file.read_exactly_at(offset, reinterpret_cast<char*>(buffer.data()), static_cast<std::size_t>(n * cols) * sizeof(double));
+    m.middleRows(r, n) = buffer;
+  }
+  return m;
 }
 
 MatrixXd to_matrix(const Array& array, const std::string& name) {
@@ -494,8 +542,6 @@ Array from_matrix(const Eigen::Ref<const MatrixXd>& m) {
   return a;
 }
 
-MatrixXd load_matrix(const std::filesystem::path& path) { return to_matrix(load(path), path.string()); }
-
 void save(const std::filesystem::path& path, const Array& array, StoredType type) {
   const std::string header = encode_header(array, type);
   if (type == StoredType::Float32)
@@ -507,7 +553,17 @@ void save(const std::filesystem::path& path, const Array& array, StoredType type
 void save(const std::filesystem::path& path, const Array& array) { save(path, array, StoredType::Float64); }
 
 void save_matrix(const std::filesystem::path& path, const Eigen::Ref<const MatrixXd>& m) {
-  save(path, from_matrix(m));
+  // Streamed in blocks of rows (C order), without a full-size row-major copy.
+  AtomicFileWriter file(path);
+  file.write(encode_header({static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())}, StoredType::Float64));
+  const Index block = rows_per_block(m.cols());
+  RowMajorMatrixX<double> buffer;
+  for (Index r = 0; r < m.rows(); r += block) {
+    const Index n = std::min(block, m.rows() - r);
+    buffer = m.middleRows(r, n);
+    file.write({reinterpret_cast<const char*>(buffer.data()), static_cast<std::size_t>(buffer.size()) * sizeof(double)});
+  }
+  file.commit();
 }
 
 void save_vector(const std::filesystem::path& path, const Eigen::Ref<const VectorXd>& v) {

@@ -21,6 +21,7 @@
 // included headers only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "rcnav/kernels/resample.hpp"
 
 #include <algorithm>

@@ -6,6 +6,7 @@
 // included headers only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "rcnav/kernels/ridge.hpp"
 
 #include <Eigen/Cholesky>
@@ -131,9 +132,7 @@ MatrixXd ridge_solve(const GramAccumulator& gram, const RidgeOptions& options) {
     if (!(A(i, i) * A(i, i) >= kSingularTolerance * diag(i))) bad = i;
   if (bad < 0) {
     MatrixXd W = gram.xty();
-    const auto L = A.triangularView<Eigen::Lower>();
-    L.solveInPlace(W);
-    L.adjoint().solveInPlace(W);
+    detail::cholesky_solve_in_place(A, W);
     return W;
   }
 

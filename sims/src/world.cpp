@@ -139,17 +139,23 @@ void World::reset(std::uint64_t seed) {
 }
 
 void World::place_mover(std::size_t i, Vec2 centre) {
+  // Regular polygon with a vertex at angle 0; its segments are rewritten in place (no
+  // allocation once the mover exists).
   const MoverSpec& s = spec().movers[i];
-  std::vector<Segment> segs(static_cast<std::size_t>(s.sides));
-  const double step = 2.0 * std::numbers::pi / s.sides;
-  Vec2 prev = centre + s.radius * unit_vector(0.0);
-  for (int k = 1; k <= s.sides; ++k) {
-    const Vec2 next = centre + s.radius * unit_vector(k == s.sides ? 0.0 : k * step);
-    segs[static_cast<std::size_t>(k - 1)] = {prev, next};
-    prev = next;
+  Dyn& d = movers_[i];
+  const auto n = static_cast<std::size_t>(s.sides);
+  if (d.local.size() != n) {
+    d.local.resize(n);
+    for (std::size_t k = 0; k < n; ++k) d.local[k] = s.radius * unit_vector(2.0 * std::numbers::pi * static_cast<double>(k) / s.sides);
   }
-  set_shape(movers_[i], segs);
-  movers_[i].centre = centre;
+  d.segs.resize(n);
+  d.box = Box{};
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 a = centre + d.local[k], b = centre + d.local[(k + 1) % n];
+    d.segs[k] = {a, b};
+    d.box.expand(a);
+  }
+  d.centre = centre;
 }
 
 bool World::circle_touches(const Dyn& d, Vec2 c, double r) noexcept {

@@ -153,7 +153,7 @@ TEST_CASE("harvest of a (B, T, n) batch equals B separate runs", "[cli][harvest]
   CHECK(slice3(X3, 1) != slice3(X3, 0));
 }
 
-TEST_CASE("--noise is the variance of the state noise (2.20)", "[cli][harvest]") {
+TEST_CASE("harvest --noise is the variance of the state noise (2.20)", "[cli][harvest]") {
   // W = 0, Win = 0, leak 1: x[n+1] = tanh(0) + nu[n] = nu[n], so the states are the noise.
   TempDir dir;
   save(dir / "W.npy", MatrixXd::Zero(4, 4));

@@ -170,6 +170,14 @@ TEST_CASE("round trips keep shapes and values exactly", "[npy]") {
     CHECK(contains(msg, (dir / "t.npy").string()));
     CHECK(contains(msg, "(2, 3, 4)"));
   }
+  SECTION("matrices larger than one conversion block (about 1 MiB) are streamed correctly") {
+    rcnav::MatrixXd m(1000, 300);
+    for (auto i = 0; i < m.size(); ++i) m.data()[i] = rng.uniform(-1, 1);
+    rcnav::npy::save_matrix(dir / "big.npy", m);
+    CHECK(rcnav::npy::load_matrix(dir / "big.npy") == m);
+    CHECK(rcnav::npy::to_matrix(rcnav::npy::load(dir / "big.npy"), "big") == m);
+    CHECK(read_bytes(dir / "big.npy") == rcnav::npy::encode(rcnav::npy::from_matrix(m)));
+  }
   SECTION("empty arrays") {
     rcnav::npy::save_matrix(dir / "e.npy", rcnav::MatrixXd(0, 3));
     const rcnav::MatrixXd m = rcnav::npy::load_matrix(dir / "e.npy");
@@ -205,6 +213,19 @@ TEST_CASE("Fortran-order files are reordered to C order", "[npy]") {
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 4; ++k) CHECK(b.data[12 * i + 4 * j + k] == 100 * i + 10 * j + k);
+
+  // load_matrix reads Fortran-order float64 in place, other dtypes through conversion.
+  TempDir dir;
+  write_bytes(dir / "f2.npy", f2);
+  rcnav::MatrixXd expected(2, 3);
+  expected << 1, 2, 3, 4, 5, 6;
+  CHECK(rcnav::npy::load_matrix(dir / "f2.npy") == expected);
+  write_bytes(dir / "i4.npy", npy_bytes("{'descr': '<i4', 'fortran_order': True, 'shape': (2, 3), }",
+                                        raw(std::vector<std::int32_t>{1, 4, 2, 5, 3, 6})));
+  CHECK(rcnav::npy::load_matrix(dir / "i4.npy") == expected);
+  write_bytes(dir / "c.npy", npy_bytes("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), }",
+                                       raw(std::vector<double>{1, 2, 3, 4, 5, 6})));
+  CHECK(rcnav::npy::load_matrix(dir / "c.npy") == expected);
 
   // 1-D Fortran is the same as C.
   const Array c = rcnav::npy::decode(
@@ -385,6 +406,31 @@ TEST_CASE("write_file_atomically replaces whole files and leaves no temporaries"
   CHECK(entries == 0);
 }
 
+TEST_CASE("AtomicFileWriter publishes the file only on commit", "[atomic]") {
+  TempDir dir;
+  const fs::path p = dir / "stream.bin";
+  {
+    rcnav::AtomicFileWriter w(p);
+    w.write("abc");
+    w.write("");
+    w.write("def");
+    CHECK_FALSE(fs::exists(p));  // nothing visible before commit
+    w.commit();
+    CHECK_THROWS_AS(w.write("x"), IoError);
+  }
+  CHECK(read_bytes(p) == "abcdef");
+  {
+    rcnav::AtomicFileWriter w(p);
+    w.write("partial");
+    // destroyed without commit, e.g. by an exception
+  }
+  CHECK(read_bytes(p) == "abcdef");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir.path)) entries += e.path().filename() != "stream.bin";
+  CHECK(entries == 0);
+  CHECK_THROWS_AS(rcnav::AtomicFileWriter(dir / "missing" / "x"), IoError);
+}
+
 TEST_CASE("append_line_durably appends whole lines", "[atomic]") {
   TempDir dir;
   const fs::path p = dir / "log.jsonl";
@@ -395,4 +441,13 @@ TEST_CASE("append_line_durably appends whole lines", "[atomic]") {
   CHECK_THROWS_AS(rcnav::append_line_durably(p, "two\nlines"), InvalidArgument);
   CHECK(read_bytes(p) == "{\"a\": 1}\n{\"a\": 2}\n\n");
   CHECK_THROWS_AS(rcnav::append_line_durably(dir / "missing" / "log", "x"), IoError);
+}
+
+TEST_CASE("append_line_durably keeps a torn last line apart from the next record", "[atomic]") {
+  TempDir dir;
+  const fs::path p = dir / "log.jsonl";
+  rcnav::append_line_durably(p, "{\"a\": 1}");
+  { std::ofstream torn(p, std::ios::app | std::ios::binary); torn << "{\"a\": 2, \"ro"; }  // a kill mid-write
+  rcnav::append_line_durably(p, "{\"a\": 3}");
+  CHECK(read_bytes(p) == "{\"a\": 1}\n{\"a\": 2, \"ro\n{\"a\": 3}\n");
 }

@@ -8,6 +8,7 @@
 // GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>

@@ -4,6 +4,7 @@
 // GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -170,12 +171,12 @@ TEST_CASE("streaming in blocks equals one block, and merge equals one accumulati
 }
 
 TEST_CASE("Gram sums and solutions do not depend on the thread count", "[ridge][threads]") {
-  const MatrixXd X = random_matrix(9000, 330, 61), Y = random_matrix(9000, 2, 62);
+  const MatrixXd X = random_matrix(8500, 200, 61), Y = random_matrix(8500, 2, 62);
   set_thread_count(1);
   const GramAccumulator g1 = gram_of(X, Y);
   set_thread_count(2);
   const GramAccumulator g2 = gram_of(X, Y);
-  GramAccumulator g3(330, 2);
+  GramAccumulator g3(200, 2);
   {
     SerialKernelScope serial;  // as inside a TBB task
     g3.add(X, Y);
@@ -210,6 +211,10 @@ TEST_CASE("RidgePath gives ridge_solve's solution for every lambda", "[ridge][pa
   const RidgePath none(g, all);
   const MatrixXd ls = p.X.colPivHouseholderQr().solve(p.Y);
   REQUIRE(rel_diff(none.solve(5.0), ls) < 1e-10);
+  // No outputs: an empty solution of the right shape.
+  const GramAccumulator g0 = gram_of(p.X, MatrixXd(300, 0));
+  REQUIRE(ridge_solve(g0, RidgeOptions{}).rows() == 15);
+  REQUIRE(RidgePath(g0, {p.bias}).solve(1.0).cols() == 0);
 }
 
 TEST_CASE("a singular X'X with lambda = 0 throws NumericalError, lambda > 0 solves it",

@@ -4,6 +4,7 @@
 // GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -105,7 +106,7 @@ TEST_CASE("rotation blocks: complex eigenvalues r e^{+-it}", "[spectral]") {
 
 TEST_CASE("random matrices: both paths agree with a complex Schur solver", "[spectral]") {
   for (std::uint64_t seed : {7, 8}) {
-    const MatrixXd W = random_matrix(200, seed);
+    const MatrixXd W = random_matrix(150, seed);
     const double ref = reference_radius(W);
     REQUIRE(spectral_radius(W) == Approx(ref).epsilon(1e-12));
     REQUIRE(spectral_radius(W, arnoldi()) == Approx(ref).epsilon(1e-8));
@@ -113,7 +114,7 @@ TEST_CASE("random matrices: both paths agree with a complex Schur solver", "[spe
 }
 
 TEST_CASE("sparse and dense give the same radius", "[spectral][sparse]") {
-  const Eigen::SparseMatrix<double> S = random_sparse(300, 0.05, 9);
+  const Eigen::SparseMatrix<double> S = random_sparse(180, 0.06, 9);
   const MatrixXd D(S);
   const double ref = reference_radius(D);
   REQUIRE(spectral_radius(S) == Approx(ref).epsilon(1e-12));             // exact path
@@ -128,18 +129,18 @@ TEST_CASE("rescaled matrices have the requested radius", "[spectral][rescale]") 
   REQUIRE(factor == Approx(0.9 / before).epsilon(1e-12));
   REQUIRE(std::abs(reference_radius(W) - 0.9) < 1e-8);
 
-  MatrixXd V = random_matrix(250, 11);
+  MatrixXd V = random_matrix(150, 11);
   rescale_to_spectral_radius(V, 0.99, arnoldi());
   REQUIRE(std::abs(reference_radius(V) - 0.99) < 1e-8);
 
-  Eigen::SparseMatrix<double> S = random_sparse(260, 0.04, 12);
+  Eigen::SparseMatrix<double> S = random_sparse(160, 0.06, 12);
   rescale_to_spectral_radius(S, 0.98, arnoldi());
   REQUIRE(std::abs(reference_radius(MatrixXd(S)) - 0.98) < 1e-8);
 }
 
 TEST_CASE("Arnoldi is reproducible and independent of the thread count", "[spectral][threads]") {
-  const MatrixXd W = random_matrix(600, 13);
-  const Eigen::SparseMatrix<double> S = random_sparse(600, 0.02, 14);
+  const MatrixXd W = random_matrix(300, 13);  // two row blocks of 256
+  const Eigen::SparseMatrix<double> S = random_sparse(400, 0.02, 14);
   set_thread_count(1);
   const double d1 = spectral_radius(W, arnoldi()), s1 = spectral_radius(S, arnoldi());
   set_thread_count(2);

@@ -3,6 +3,7 @@
 // included headers only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "ridge_checks.hpp"
 
 #include <algorithm>
@@ -63,6 +64,13 @@ void warn_once(const std::string& message) {
   if (!warned.exchange(true))
     std::fprintf(stderr, "rcnav warning: %s (further such warnings are not shown)\n",
                  message.c_str());
+}
+
+void cholesky_solve_in_place(const MatrixXd& factor, MatrixXd& B) {
+  if (B.size() == 0) return;  // Eigen's triangular solver does not accept empty right-hand sides
+  const auto L = factor.triangularView<Eigen::Lower>();
+  L.solveInPlace(B);
+  L.adjoint().solveInPlace(B);
 }
 
 MatrixXd min_norm_solve(MatrixXd A, const MatrixXd& B, Index& rank) {

@@ -25,6 +25,9 @@ std::string singular_message(double lambda, Index column);
 // Prints `message` on stderr the first time it is called in this process, then never again.
 void warn_once(const std::string& message);
 
+// B <- (L L')^-1 B for the Cholesky factor L in the lower triangle of `factor`.
+void cholesky_solve_in_place(const MatrixXd& factor, MatrixXd& B);
+
 // Minimum-norm solution pinv(A) B of a symmetric positive semi-definite system, by a
 // symmetric eigendecomposition; eigenvalues <= kSingularTolerance * the largest count as
 // zero. A is consumed. Returns the numerical rank through `rank`.

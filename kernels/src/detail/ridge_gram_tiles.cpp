@@ -3,6 +3,7 @@
 // included headers only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "ridge_gram_tiles.hpp"
 
 #include <omp.h>

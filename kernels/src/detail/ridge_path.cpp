@@ -5,6 +5,7 @@
 // included headers only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <Eigen/Cholesky>
 
 #include <string>
@@ -77,13 +78,10 @@ RidgePath::RidgePath(const GramAccumulator& gram, std::vector<Index> unpenalized
       throw NumericalError("RidgePath: the unpenalised columns of X'X are rank deficient "
                            "(unpenalised column " + std::to_string(U[bad]) +
                            " depends on the ones before it)");
-    const auto L = Auu.triangularView<Eigen::Lower>();
     impl->G = gather(A, U, P);
-    L.solveInPlace(impl->G);
-    L.adjoint().solveInPlace(impl->G);
+    detail::cholesky_solve_in_place(Auu, impl->G);
     impl->h = gather_rows(b, U);
-    L.solveInPlace(impl->h);
-    L.adjoint().solveInPlace(impl->h);
+    detail::cholesky_solve_in_place(Auu, impl->h);
     const MatrixXd Apu = gather(A, P, U);
     S.noalias() -= Apu * impl->G;
     c.noalias() -= Apu * impl->h;

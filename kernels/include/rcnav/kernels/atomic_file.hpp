@@ -15,6 +15,24 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 // a large data block need not be copied into one buffer first.
 void write_file_atomically(const std::filesystem::path& path, std::initializer_list<std::string_view> pieces);
 
+// Streaming form, for files too large to build in memory first: write() pieces, then
+// commit(). Until commit() succeeds `path` is untouched; the destructor of an uncommitted
+// writer (an exception, an early return) removes the temporary file.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(const std::filesystem::path& path);  // IoError if it cannot create
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void write(std::string_view piece);  // IoError naming the path
+  void commit();                       // fsync, rename over path, fsync the folder
+
+ private:
+  std::filesystem::path path_, tmp_;
+  int fd_ = -1;
+};
+
 // Appends one line (a '\n' is added) and flushes it to disk before returning, for JSONL
 // logs of finished sweep points. A torn last line (from a kill) is ignored by readers.
 // The line is written with one write() on an O_APPEND descriptor, so concurrent appenders

@@ -92,6 +92,7 @@ class World {
     double heading = 0.0;
     Vec2 centre;
     bool pending = false;
+    std::vector<Vec2> local;  // movers: polygon vertices around the centre
   };
   static void set_shape(Dyn& d, const std::vector<Segment>& segs);
   static bool circle_touches(const Dyn& d, Vec2 centre, double radius) noexcept;
