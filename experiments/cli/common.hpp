@@ -40,6 +40,8 @@ struct Command {
 // The subcommands, one file each.
 Command add_harvest(CLI::App& root);
 Command add_train(CLI::App& root);
+Command add_sfa(CLI::App& root);
+Command add_ica(CLI::App& root);
 Command add_predict(CLI::App& root);
 Command add_resample(CLI::App& root);
 Command add_info(CLI::App& root);

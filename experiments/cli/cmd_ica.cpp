@@ -1,0 +1,113 @@
+// rcnav ica: FastICA (7.7)-(7.15) of a time series (e.g. the output of 'rcnav sfa'): centring,
+// PCA whitening, fixed-point iteration, units ordered by kurtosis (highest first).
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "common.hpp"
+#include "rcnav/kernels/fastica.hpp"
+
+namespace rcnav::cli {
+
+namespace {
+
+struct IcaArgs {
+  std::string in, out, fun = "pow3", decorrelation = "symmetric", save_model;
+  long long components = 0, max_iter = kernels::FastIcaOptions{}.max_iterations;
+  unsigned long long seed = 0;
+  double tol = kernels::FastIcaOptions{}.tolerance;
+};
+
+npy::Array vector_array(const VectorXd& v) {
+  npy::Array a;
+  a.shape = {static_cast<std::size_t>(v.size())};
+  a.data.assign(v.data(), v.data() + v.size());
+  return a;
+}
+
+// The model as .npy files in DIR: mean (n,), unmixing (K, n), kurtosis (K,).
+void save_model(const std::string& dir, const kernels::FastIcaModel& model) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir, ec))
+    throw ArgumentError("--save-model", dir, "cannot create the folder");
+  const std::filesystem::path d(dir);
+  save_array("--save-model", (d / "mean.npy").string(), vector_array(model.mean()));
+  save_array("--save-model", (d / "unmixing.npy").string(), npy::from_matrix(model.unmixing()));
+  save_array("--save-model", (d / "kurtosis.npy").string(), vector_array(model.kurtosis()));
+}
+
+void ica(const IcaArgs& a) {
+  require_output_folder("--out", a.out);
+  kernels::FastIcaOptions options;
+  try {
+    options.fun = kernels::ica_nonlinearity_from_name(a.fun);
+  } catch (const InvalidArgument&) {
+    throw ArgumentError("--fun", a.fun, "must be pow3 or gauss");
+  }
+  try {
+    options.decorrelation = kernels::ica_decorrelation_from_name(a.decorrelation);
+  } catch (const InvalidArgument&) {
+    throw ArgumentError("--decorrelation", a.decorrelation, "must be symmetric or deflation");
+  }
+  if (a.components < 1) throw ArgumentError("--components", std::to_string(a.components), "must be >= 1");
+  if (!(a.tol > 0.0) || !std::isfinite(a.tol)) throw ArgumentError("--tol", number_text(a.tol), "must be > 0");
+  if (a.max_iter < 1 || a.max_iter > 1000000000)
+    throw ArgumentError("--max-iter", std::to_string(a.max_iter), "must be in [1, 1e9]");
+  options.components = static_cast<Index>(a.components);
+  options.tolerance = a.tol;
+  options.max_iterations = static_cast<int>(a.max_iter);
+  options.seed = a.seed;
+
+  MatrixXd X;
+  {
+    const npy::Array y = load_array("--in", a.in);
+    if (y.shape.size() != 2 && y.shape.size() != 1)
+      throw ArgumentError("--in", a.in, "expected a (T, n) series, got shape " + shape_of(y));
+    X = npy::to_matrix(y, a.in);
+  }
+  if (X.rows() < 2) throw ArgumentError("--in", a.in, fmt::format("has {} rows; FastICA needs at least 2", X.rows()));
+  if (options.components > X.cols())
+    throw ArgumentError("--components", std::to_string(a.components),
+                        fmt::format("exceeds the {} columns of --in", X.cols()));
+
+  const kernels::FastIcaModel model = kernels::fit_fastica(X, options);
+  save_array("--out", a.out, npy::from_matrix(model.transform(X)));
+  if (!a.save_model.empty()) save_model(a.save_model, model);
+  std::cout << fmt::format("ica: {} rows, {} inputs, {} components, fun {}, {} decorrelation, iterations: {}, "
+                           "converged: {}, kurtosis [{} .. {}]\n",
+                           X.rows(), X.cols(), model.outputs(), a.fun, a.decorrelation, model.iterations(),
+                           model.converged() ? "yes" : "no", number_text(model.kurtosis()(0)),
+                           number_text(model.kurtosis()(model.outputs() - 1)));
+  if (!model.converged())
+    std::cerr << fmt::format("rcnav ica: warning: not converged to --tol {} within --max-iter {}\n",
+                             number_text(a.tol), a.max_iter);
+}
+
+}  // namespace
+
+Command add_ica(CLI::App& root) {
+  auto args = std::make_shared<IcaArgs>();
+  CLI::App* app = root.add_subcommand("ica", "FastICA of a series (rows = samples), units ordered by kurtosis");
+  app->footer(
+      "Output: (T, K) independent components, unit variance, highest kurtosis (7.15) first, signs with\n"
+      "positive skew. --save-model DIR writes mean.npy (n,), unmixing.npy (K, n), kurtosis.npy (K,):\n"
+      "S = (X - mean) @ unmixing.T.");
+  app->add_option("--in", args->in, "input series Y (T, n), e.g. from 'rcnav sfa'")->required();
+  app->add_option("--components", args->components, "number of components K (1 <= K <= n)")->required();
+  app->add_option("--fun", args->fun, "nonlinearity: pow3 (g = u^3) or gauss (g = u exp(-u^2/2))")
+      ->capture_default_str();
+  app->add_option("--decorrelation", args->decorrelation, "symmetric or deflation")->capture_default_str();
+  app->add_option("--seed", args->seed, "seed of the random initial unmixing matrix")->capture_default_str();
+  app->add_option("--tol", args->tol, "convergence tolerance on |<w+, w>| - 1")->capture_default_str();
+  app->add_option("--max-iter", args->max_iter, "iteration cap (per unit with deflation)")->capture_default_str();
+  app->add_option("--out", args->out, "output components (.npy)")->required();
+  app->add_option("--save-model", args->save_model, "folder for the trained model (created if missing)");
+  return {app, [args] { ica(*args); }};
+}
+
+}  // namespace rcnav::cli
