@@ -12,6 +12,10 @@ function(rcnav_add_tests folder)
     add_executable(${exe} ${src})
     target_link_libraries(${exe} PRIVATE rcnav_catch_main ${ARGN} rcnav_flags)
     target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    if(folder STREQUAL "experiments")
+      # Experiment tests may check an experiment's internal parts (experiments/src/<chapter>/).
+      target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/experiments/src)
+    endif()
     target_compile_definitions(${exe} PRIVATE
       RCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RCNAV_BINARY_DIR="${PROJECT_BINARY_DIR}"
       RCNAV_EXE="$<TARGET_FILE:rcnav>")

@@ -1,5 +1,5 @@
 // Chapter 4 SINAR experiments: a tiny configuration of each runs end to end on a small ring
-// world written here (so the test does not depend on the thesis maps), and its outputs have
+// world (tests/support/ring_world.hpp, so the test does not depend on the thesis maps), and its outputs have
 // the right shape and sane ranges; bad configs fail with clear errors.
 #include <catch2/catch.hpp>
 
@@ -12,76 +12,14 @@
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
+#include "ring_world.hpp"
 
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
 
 namespace {
 
-// A 300 x 200 ring corridor around a central block: 8 locations, 2 events, 2 targets.
-const char* kRing = R"(
-[map]
-name = "ch4-test-ring"
-unit = "du"
-size = [300, 200]
-[start]
-at = [40, 100]
-heading_deg = 90
-[targets]
-policy = "one_random"
-[[wall]]
-rect = [0, 0, 300, 200]
-[[wall]]
-rect = [80, 70, 220, 130]
-[[target]]
-name = "bottom"
-rect = [145, 8, 155, 18]
-[[target]]
-name = "top"
-rect = [145, 182, 155, 192]
-[[location]]
-label = 1
-at = [40, 35]
-[[location]]
-label = 2
-at = [150, 35]
-[[location]]
-label = 3
-at = [260, 35]
-[[location]]
-label = 4
-at = [260, 100]
-[[location]]
-label = 5
-at = [260, 165]
-[[location]]
-label = 6
-at = [150, 165]
-[[location]]
-label = 7
-at = [40, 165]
-[[location]]
-label = 8
-at = [40, 100]
-[[event]]
-label = 1
-name = "left"
-rect = [0, 70, 80, 130]
-duration = 40
-[[event]]
-label = 2
-name = "right"
-rect = [220, 70, 300, 130]
-duration = 40
-)";
-
-fs::path ring_map() {
-  const auto dir = fs::temp_directory_path() / "rcnav_test_ch4";
-  fs::create_directories(dir);
-  const auto p = dir / "ring.toml";
-  std::ofstream(p) << kRing;
-  return p;
-}
+fs::path ring_map() { return rcnav::test::ring_world_file("ch4"); }
 
 fs::path fresh_dir(const std::string& name) {
   auto d = fs::temp_directory_path() / ("rcnav_test_ch4_" + name);

@@ -1,0 +1,47 @@
+#pragma once
+// The RC-SFA(-ICA) pipeline of chapter 7 (Fig. 7.1, Sec. 7.3-7.4) on a recorded run, shared by
+// ch7.sfa.S6 and ch7.sfa.S6dyn: distance sensors -> resample(1, d_t) -> leaky reservoir (2.9)
+// -> SFA on the standardised [u; x] (7.5, 7.6) -> FastICA (7.14, sorted by kurtosis 7.15) ->
+// outputs held back to the original rate -> Bayesian place-cell decoding (7.16-7.18).
+#include <cstdint>
+
+#include "rcnav/engine/place_cells.hpp"
+#include "rcnav/engine/reservoir_spec.hpp"
+#include "rcnav/kernels/fastica.hpp"
+#include "rcnav/kernels/sfa.hpp"
+#include "rcnav/kernels/types.hpp"
+
+namespace rcnav::experiments::ch7 {
+
+struct RcSfaSettings {
+  engine::ReservoirSpec reservoir;     // Table 7.2 (leak form 2.9, no bias)
+  kernels::SfaOptions sfa;             // n_SFA
+  kernels::FastIcaOptions ica;         // n_ICA, nonlinearity, decorrelation
+  engine::PlaceGridOptions grid;       // arena bounds and cell size
+  double train_fraction = 5.0 / 6.0;   // of the downsampled samples (Sec. 7.4.1)
+};
+
+// Everything one random reservoir produces; positions and activations at the original rate.
+struct RcSfaOutcome {
+  Index train_rows = 0;          // original-rate rows used to build the decoder
+  MatrixXd sfa_test, ica_test;   // test rows x n_SFA / n_ICA (held to the original rate)
+  MatrixXd decoded;              // test rows x 2 (ICA decoding)
+  double ica_error = 0.0;        // mean Euclidean error on the test rows (d.u.)
+  double sfa_error = 0.0;        // the same, decoding from the SFA units
+  double ica_selectivity = 0.0;  // median place selectivity of the ICA units
+  double sfa_selectivity = 0.0;  // ... of the SFA units
+  VectorXd ica_selectivity_all;  // per ICA unit
+  MatrixXd ica_fields;           // cells x n_ICA place fields (decoder's, training data)
+  Index grid_x = 0, grid_y = 0;
+  Index sfa_dropped = 0;         // near-singular directions dropped by SFA
+  int ica_iterations = 0;
+  bool ica_converged = false;
+};
+
+// inputs: T x n_i sensor readings at the original rate; positions: T x 2 (x, y). The first
+// train_fraction of the downsampled samples (after the reservoir's warm-up rows) train SFA,
+// ICA and the decoder; the rest is the test set. `seed` draws the reservoir and the ICA start.
+RcSfaOutcome run_rc_sfa(const RcSfaSettings& settings, const MatrixXd& inputs, const MatrixXd& positions,
+                        std::uint64_t seed);
+
+}  // namespace rcnav::experiments::ch7

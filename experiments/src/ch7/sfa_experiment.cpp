@@ -1,0 +1,348 @@
+// ch7.sfa.S6 and ch7.sfa.S6dyn: unsupervised localisation by RC-SFA-ICA in the SINAR maze S6
+// (Sec. 7.4.1-7.4.2, Table 7.2 SINAR column, Table 7.3, Figs. 7.4-7.8). One recorded explorer
+// run per experiment (the thesis keeps the dataset and draws new random reservoirs); per
+// reservoir the pipeline of rc_sfa.hpp; the position error of the Bayesian decoder on the last
+// sixth of the data. ch7.sfa.S6dyn (S6 with 11 moving obstacles) also runs the static S6 with
+// the same reservoirs and data length, to check the thesis's "the dynamic S6 is harder".
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "ch4/ch4_common.hpp"
+#include "ch4/figures.hpp"
+#include "ch4/sinar_data.hpp"
+#include "ch7/experiments.hpp"
+#include "ch7/rc_sfa.hpp"
+#include "rcnav/experiments/configs.hpp"
+#include "rcnav/experiments/svg_plot.hpp"
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/random.hpp"
+
+namespace rcnav::experiments::ch7 {
+namespace {
+
+using ch4::Stat;
+using ch4::stat_of;
+
+RcSfaSettings settings_from_config(const Config& cfg, const sims::MapSpec& map) {
+  RcSfaSettings s;
+  s.reservoir = ch4::reservoir_from_config(cfg);
+  s.sfa.out_dim = cfg.integer_in("sfa.units", 1, 100000);
+  s.sfa.relative_cutoff = cfg.number_in("sfa.relative_cutoff", 0.0, 0.999);
+  s.sfa.validate();
+  s.ica.components = cfg.integer_in("ica.units", 1, 100000);
+  if (s.ica.components > s.sfa.out_dim)
+    throw InvalidArgument(fmt::format("ica.units: {} exceeds sfa.units = {} (ICA runs on the SFA outputs)",
+                                      s.ica.components, s.sfa.out_dim));
+  s.ica.fun = kernels::ica_nonlinearity_from_name(cfg.string("ica.fun"));
+  s.ica.decorrelation = kernels::ica_decorrelation_from_name(cfg.string("ica.decorrelation"));
+  s.ica.tolerance = cfg.number_in("ica.tolerance", 1e-15, 1.0);
+  s.ica.max_iterations = static_cast<int>(cfg.integer_in("ica.max_iterations", 1, 1000000));
+  s.ica.validate();
+  s.grid.x_min = 0.0, s.grid.x_max = map.width, s.grid.y_min = 0.0, s.grid.y_max = map.height;
+  s.grid.cell_size = cfg.number_in("decoder.cell_size", 1e-6, 1e9);
+  const std::string likelihood = cfg.string("decoder.likelihood");
+  if (likelihood == "poisson")
+    s.grid.likelihood = engine::PlaceGridOptions::Likelihood::Poisson;
+  else if (likelihood == "gaussian")
+    s.grid.likelihood = engine::PlaceGridOptions::Likelihood::Gaussian;
+  else
+    throw InvalidArgument(fmt::format("decoder.likelihood: '{}' is not one of poisson, gaussian", likelihood));
+  s.grid.validate();
+  s.train_fraction = cfg.number_in("protocol.train_fraction", 0.01, 0.99);
+  return s;
+}
+
+struct Data {
+  sims::Recording rec;
+  MatrixXd inputs, positions;
+};
+
+Data record(const Config& cfg, const std::shared_ptr<const sims::WorldGeometry>& geometry, std::uint64_t seed,
+            std::int64_t steps) {
+  Data d{ch4::record_run(cfg, geometry, seed, steps), {}, {}};
+  // Distance sensors only (Sec. 7.3.1: no actuators, no odometry).
+  d.inputs = ch4::sensor_inputs(d.rec, false, ch4::robot_from_config(cfg).max_turn_deg);
+  d.positions.resize(static_cast<Index>(d.rec.size()), 2);
+  for (std::size_t t = 0; t < d.rec.size(); ++t) {
+    const auto p = d.rec.pose_at(t);
+    d.positions(static_cast<Index>(t), 0) = p.x;
+    d.positions(static_cast<Index>(t), 1) = p.y;
+  }
+  return d;
+}
+
+std::vector<RcSfaOutcome> run_reservoirs(const RcSfaSettings& s, const Data& d, const RunContext& c, int n,
+                                         std::uint64_t purpose) {
+  std::vector<RcSfaOutcome> out(static_cast<std::size_t>(n));
+  ch4::for_each_reservoir(n, c.progress, [&](int r) {
+    out[static_cast<std::size_t>(r)] = run_rc_sfa(s, d.inputs, d.positions, ch4::reservoir_seed(c.seed, r, purpose));
+  });
+  return out;
+}
+
+template <class F>
+Stat stat_over(const std::vector<RcSfaOutcome>& o, F f) {
+  std::vector<double> v;
+  for (const auto& x : o) v.push_back(f(x));
+  return stat_of(v);
+}
+
+// --- figures (reservoir 0) ---
+
+// Fig. 7.4(a): three SFA units over the test steps.
+void sfa_time_figure(const RcSfaOutcome& o, Index first_step, const std::string& path) {
+  SvgPlot plot("Fig. 7.4(a): SFA units 1, 12 and 24 on the test data", "time step", "output");
+  const Index stride = std::max<Index>(1, o.sfa_test.rows() / 2000);
+  for (Index unit : {Index{0}, Index{11}, Index{23}}) {
+    if (unit >= o.sfa_test.cols()) continue;
+    Series s{fmt::format("SFA {}", unit + 1), {}, {}, "", false};
+    for (Index t = 0; t < o.sfa_test.rows(); t += stride)
+      s.x.push_back(static_cast<double>(first_step + t)), s.y.push_back(o.sfa_test(t, unit));
+    plot.add(std::move(s));
+  }
+  plot.save(path, 900, 420);
+}
+
+// A unit's mean activation on a grid of cells (NaN where the robot never was).
+std::vector<double> field_map(const MatrixXd& activations, Index unit, const MatrixXd& positions,
+                              const engine::PlaceGridOptions& g, Index nx, Index ny) {
+  std::vector<double> sum(static_cast<std::size_t>(nx * ny), 0.0), count(sum.size(), 0.0);
+  const double dx = (g.x_max - g.x_min) / static_cast<double>(nx), dy = (g.y_max - g.y_min) / static_cast<double>(ny);
+  for (Index t = 0; t < activations.rows(); ++t) {
+    const Index ix = std::clamp<Index>(static_cast<Index>((positions(t, 0) - g.x_min) / dx), 0, nx - 1);
+    const Index iy = std::clamp<Index>(static_cast<Index>((positions(t, 1) - g.y_min) / dy), 0, ny - 1);
+    sum[static_cast<std::size_t>(iy * nx + ix)] += activations(t, unit);
+    count[static_cast<std::size_t>(iy * nx + ix)] += 1.0;
+  }
+  for (std::size_t i = 0; i < sum.size(); ++i) sum[i] = count[i] > 0 ? sum[i] / count[i] : NAN;
+  return sum;
+}
+
+void field_figure(const std::string& title, const MatrixXd& activations, Index unit, const MatrixXd& positions,
+                  const engine::PlaceGridOptions& g, Index nx, Index ny, const sims::MapSpec& map,
+                  const std::string& path) {
+  SvgPlot plot(title, "x", "y");
+  plot.heatmap(field_map(activations, unit, positions, g, nx, ny), static_cast<int>(nx), static_cast<int>(ny),
+               g.x_min, g.x_max, g.y_min, g.y_max);
+  plot.add_segments(ch4::wall_segments(map)).equal_aspect();
+  plot.save(path);
+}
+
+// Fig. 7.5(b): the ICA units ordered by the location label nearest to their place-field peak;
+// per test step the most active unit's rank, beside the true location's rank in that order.
+void ordered_map_figure(const RcSfaOutcome& o, const sims::MapSpec& map, const std::vector<int>& true_locations,
+                        Index first_step, const engine::PlaceGridOptions& g, const std::string& path) {
+  if (map.locations.empty()) return;
+  const double dx = (g.x_max - g.x_min) / static_cast<double>(o.grid_x);
+  const double dy = (g.y_max - g.y_min) / static_cast<double>(o.grid_y);
+  std::vector<int> sorted_labels;
+  for (const auto& l : map.locations) sorted_labels.push_back(l.label);
+  std::sort(sorted_labels.begin(), sorted_labels.end());
+  auto rank_of = [&](int label) {
+    return static_cast<double>(std::lower_bound(sorted_labels.begin(), sorted_labels.end(), label) - sorted_labels.begin());
+  };
+  std::vector<double> unit_rank(static_cast<std::size_t>(o.ica_fields.cols()));
+  for (Index k = 0; k < o.ica_fields.cols(); ++k) {
+    Index peak = 0;
+    o.ica_fields.col(k).maxCoeff(&peak);
+    const double px = g.x_min + (static_cast<double>(peak % o.grid_x) + 0.5) * dx;
+    const double py = g.y_min + (static_cast<double>(peak / o.grid_x) + 0.5) * dy;
+    int best = map.locations.front().label;
+    double best_d = 1e300;
+    for (const auto& l : map.locations) {
+      const double d = std::hypot(l.at.x - px, l.at.y - py);
+      if (d < best_d) best_d = d, best = l.label;
+    }
+    unit_rank[static_cast<std::size_t>(k)] = rank_of(best);
+  }
+  Series truth{"true location (rank)", {}, {}, "#999999", false};
+  Series active{"location of the most active ICA unit's peak", {}, {}, "#000000", true};
+  const Index stride = std::max<Index>(1, o.ica_test.rows() / 1500);
+  for (Index t = 0; t < o.ica_test.rows(); t += stride) {
+    const auto step = static_cast<std::size_t>(first_step + t);
+    if (step < true_locations.size() && true_locations[step] != 0) {
+      truth.x.push_back(static_cast<double>(step));
+      truth.y.push_back(rank_of(true_locations[step]));
+    }
+    Index k = 0;
+    o.ica_test.row(t).maxCoeff(&k);
+    active.x.push_back(static_cast<double>(step));
+    active.y.push_back(unit_rank[static_cast<std::size_t>(k)]);
+  }
+  SvgPlot plot("Fig. 7.5(b): spatially ordered ICA activation vs the true location", "time step",
+               "location (rank of the label)");
+  plot.add(std::move(truth)).add(std::move(active));
+  plot.save(path, 900, 420);
+}
+
+// Fig. 7.6: mean activation of the first ICA units against the robot's heading (12 bins).
+void direction_figure(const RcSfaOutcome& o, const sims::Recording& rec, Index first_step, const std::string& path) {
+  constexpr int bins = 12;
+  SvgPlot plot("Fig. 7.6: ICA units' mean activation vs heading (test data)", "heading (deg)", "mean activation");
+  for (Index unit = 0; unit < std::min<Index>(4, o.ica_test.cols()); ++unit) {
+    std::vector<double> sum(bins, 0.0), count(bins, 0.0);
+    for (Index t = 0; t < o.ica_test.rows(); ++t) {
+      double h = rec.pose_at(static_cast<std::size_t>(first_step + t)).heading;
+      h = std::fmod(std::fmod(h, 2 * std::numbers::pi) + 2 * std::numbers::pi, 2 * std::numbers::pi);
+      const int b = std::min(bins - 1, static_cast<int>(h / (2 * std::numbers::pi) * bins));
+      sum[static_cast<std::size_t>(b)] += o.ica_test(t, unit), count[static_cast<std::size_t>(b)] += 1;
+    }
+    Series s{fmt::format("ICA {}", unit + 1), {}, {}, "", false};
+    for (int b = 0; b < bins; ++b)
+      if (count[static_cast<std::size_t>(b)] > 0)
+        s.x.push_back((b + 0.5) * 360.0 / bins), s.y.push_back(sum[static_cast<std::size_t>(b)] / count[static_cast<std::size_t>(b)]);
+    plot.add(std::move(s));
+  }
+  plot.save(path);
+}
+
+// Fig. 7.7 / 7.8: true and decoded trajectories, and x(t), y(t) with the error.
+void trajectory_figures(const std::string& fig, const RcSfaOutcome& o, const MatrixXd& truth, Index first_step,
+                        const sims::MapSpec& map, const std::string& map_path, const std::string& time_path) {
+  const Index stride = std::max<Index>(1, truth.rows() / 3000);
+  Series t_path{"true", {}, {}, "#000000", false}, d_path{"decoded", {}, {}, "#17becf", true};
+  Series tx{"x true", {}, {}, "#000000", false}, px{"x decoded", {}, {}, "#17becf", false};
+  Series ty{"y true", {}, {}, "#555555", false}, py{"y decoded", {}, {}, "#1f77b4", false};
+  Series err{"Euclidean error", {}, {}, "#d62728", false};
+  for (Index t = 0; t < truth.rows(); t += stride) {
+    const double step = static_cast<double>(first_step + t);
+    t_path.x.push_back(truth(t, 0)), t_path.y.push_back(truth(t, 1));
+    d_path.x.push_back(o.decoded(t, 0)), d_path.y.push_back(o.decoded(t, 1));
+    tx.x.push_back(step), tx.y.push_back(truth(t, 0)), px.x.push_back(step), px.y.push_back(o.decoded(t, 0));
+    ty.x.push_back(step), ty.y.push_back(truth(t, 1)), py.x.push_back(step), py.y.push_back(o.decoded(t, 1));
+    err.x.push_back(step), err.y.push_back((truth.row(t) - o.decoded.row(t)).norm());
+  }
+  SvgPlot m(fig + "(a): true (black) and decoded (cyan) positions, test data", "x", "y");
+  m.add_segments(ch4::wall_segments(map)).equal_aspect();
+  m.add(std::move(t_path)).add(std::move(d_path));
+  m.save(map_path);
+  SvgPlot p(fig + "(b): x(t), y(t) true and decoded, and the Euclidean error", "time step", "d.u.");
+  p.add(std::move(tx)).add(std::move(px)).add(std::move(ty)).add(std::move(py)).add(std::move(err));
+  p.save(time_path, 900, 420);
+}
+
+class RcSfaExperiment final : public Experiment {
+ public:
+  RcSfaExperiment(std::string id, std::string env, std::string fig, std::string measures)
+      : id_(std::move(id)), env_(std::move(env)), fig_(std::move(fig)), measures_(std::move(measures)) {}
+  std::string id() const override { return id_; }
+  int chapter() const override { return 7; }
+  std::string measures() const override { return measures_; }
+  std::string default_config() const override { return std::string(embedded_config(id_)); }
+
+  ExperimentResult run(const RunContext& c) const override {
+    const Config& cfg = c.config;
+    const auto geometry = ch4::load_geometry(cfg);
+    const auto& map = geometry->spec();
+    const RcSfaSettings s = settings_from_config(cfg, map);
+    const int n = ch4::reservoir_count(c);
+    const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
+    const Data d = record(cfg, geometry, derive_seed(c.seed, {hash_name(id_), 1}), steps);
+    const auto o = run_reservoirs(s, d, c, n, 0);
+
+    ExperimentResult res;
+    const std::string why = "rcnav's S6 map, locations and explorer are re-creations of figures the thesis does "
+                            "not publish; the decoder's grid and activation-to-probability rule are rcnav's";
+    auto row = ch4::make_row(id_, "test position error (ICA units, Bayesian decoding)", "d.u.",
+                             stat_over(o, [](const auto& x) { return x.ica_error; }), cfg, "thesis.test_error");
+    ch4::note_if_notable(row, why);
+    res.rows.push_back(row);
+    res.rows.push_back(ch4::make_row(id_, "test position error (SFA units, Bayesian decoding)", "d.u.",
+                                     stat_over(o, [](const auto& x) { return x.sfa_error; }), cfg, ""));
+    const Stat ica_sel = stat_over(o, [](const auto& x) { return x.ica_selectivity; });
+    const Stat sfa_sel = stat_over(o, [](const auto& x) { return x.sfa_selectivity; });
+    res.rows.push_back(ch4::make_row(id_, "median place selectivity of ICA units (fraction of visited cells above half range)",
+                                     "fraction", ica_sel, cfg, ""));
+    res.rows.push_back(ch4::make_row(id_, "median place selectivity of SFA units", "fraction", sfa_sel, cfg, ""));
+    res.claims.push_back({"ICA units are more place-selective than SFA units (" + env_ + ")",
+                          ica_sel.mean < sfa_sel.mean,
+                          fmt::format("median selectivity ICA {:.3f} vs SFA {:.3f} (smaller = more selective; {} reservoirs)",
+                                      ica_sel.mean, sfa_sel.mean, ica_sel.n)});
+    const Stat ica_err = stat_over(o, [](const auto& x) { return x.ica_error; });
+    const double arena = std::hypot(map.width, map.height);
+    res.claims.push_back({"the ICA place cells localise the robot (" + env_ + ")", ica_err.mean < 0.25 * arena,
+                          fmt::format("mean test error {:.1f} d.u. vs {:.1f} d.u. = a quarter of the arena's diagonal",
+                                      ica_err.mean, 0.25 * arena)});
+
+    if (cfg.has("compare.map")) {
+      Config static_cfg = cfg;
+      static_cfg.set("world.map", cfg.string("compare.map"));
+      const auto g2 = ch4::load_geometry(static_cfg);
+      const Data d2 = record(static_cfg, g2, derive_seed(c.seed, {hash_name(id_), 2}), steps);
+      const auto o2 = run_reservoirs(settings_from_config(static_cfg, g2->spec()), d2, c, n, 0);
+      const Stat e2 = stat_over(o2, [](const auto& x) { return x.ica_error; });
+      auto static_row = ch4::make_row(id_, "test position error in the static " + cfg.string("compare.map") +
+                                               " (same reservoirs and length)", "d.u.", e2, cfg, "thesis.static_error");
+      ch4::note_if_notable(static_row, why);
+      res.rows.push_back(static_row);
+      res.claims.push_back({"the dynamic S6 is harder than the static S6", ica_err.mean > e2.mean,
+                            fmt::format("mean test error {:.1f} d.u. with moving obstacles vs {:.1f} d.u. without",
+                                        ica_err.mean, e2.mean)});
+    }
+
+    // Figures of reservoir 0 on the test data.
+    const auto& o0 = o.front();
+    const Index first = d.positions.rows() - o0.decoded.rows();
+    const MatrixXd truth = d.positions.bottomRows(o0.decoded.rows());
+    auto fig = [&](const std::string& file, const std::string& caption) { res.figures.push_back({file, caption}); };
+    sfa_time_figure(o0, first, (c.out_dir / "fig7_4a_sfa_time.svg").string());
+    fig("fig7_4a_sfa_time.svg", "Fig. 7.4(a): SFA units 1, 12, 24 over the test steps");
+    for (Index unit : {Index{0}, Index{11}, Index{23}}) {
+      if (unit >= o0.sfa_test.cols()) continue;
+      const std::string file = fmt::format("fig7_4b_sfa{}_position.svg", unit + 1);
+      field_figure(fmt::format("Fig. 7.4(b): SFA unit {} against position (test data)", unit + 1), o0.sfa_test, unit,
+                   truth, s.grid, o0.grid_x, o0.grid_y, map, (c.out_dir / file).string());
+      fig(file, fmt::format("Fig. 7.4(b): SFA unit {} against position", unit + 1));
+    }
+    for (Index unit = 0; unit < std::min<Index>(4, o0.ica_test.cols()); ++unit) {
+      const std::string file = fmt::format("fig7_5a_ica{}_position.svg", unit + 1);
+      field_figure(fmt::format("Fig. 7.5(a): ICA unit {} against position (test data; kurtosis order)", unit + 1),
+                   o0.ica_test, unit, truth, s.grid, o0.grid_x, o0.grid_y, map, (c.out_dir / file).string());
+      fig(file, fmt::format("Fig. 7.5(a): ICA unit {} (place field)", unit + 1));
+    }
+    ordered_map_figure(o0, map, d.rec.location(), first, s.grid, (c.out_dir / "fig7_5b_ordered_ica.svg").string());
+    fig("fig7_5b_ordered_ica.svg", "Fig. 7.5(b): spatially ordered ICA activation vs the true location");
+    direction_figure(o0, d.rec, first, (c.out_dir / "fig7_6_direction.svg").string());
+    fig("fig7_6_direction.svg", "Fig. 7.6: directional tuning of ICA units");
+    const std::string tag = fig_ == "Fig. 7.8" ? "fig7_8" : "fig7_7";
+    trajectory_figures(fig_, o0, truth, first, map, (c.out_dir / (tag + "a_trajectory.svg")).string(),
+                       (c.out_dir / (tag + "b_coordinates.svg")).string());
+    fig(tag + "a_trajectory.svg", fig_ + "(a): true and decoded trajectories");
+    fig(tag + "b_coordinates.svg", fig_ + "(b): x(t), y(t) and the error");
+
+    std::vector<double> iters;
+    int converged = 0;
+    Index dropped = 0;
+    for (const auto& x : o) iters.push_back(x.ica_iterations), converged += x.ica_converged ? 1 : 0, dropped = std::max(dropped, x.sfa_dropped);
+    res.details = {{"steps", steps},
+                   {"samples_after_downsampling", (steps + s.reservoir.downsample - 1) / s.reservoir.downsample},
+                   {"decoder_cells", o0.grid_x * o0.grid_y},
+                   {"decoder_train_rows", o0.train_rows},
+                   {"test_rows", o0.decoded.rows()},
+                   {"ica_iterations", iters},
+                   {"ica_converged_runs", converged},
+                   {"sfa_dropped_dimensions_max", dropped},
+                   {"collisions", d.rec.collisions()}};
+    return res;
+  }
+
+ private:
+  std::string id_, env_, fig_, measures_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Experiment> make_sfa_s6() {
+  return std::make_shared<RcSfaExperiment>("ch7.sfa.S6", "S6", "Fig. 7.7",
+                                           "RC-SFA-ICA place cells in S6: Bayesian position error (Table 7.3)");
+}
+std::shared_ptr<const Experiment> make_sfa_s6dyn() {
+  return std::make_shared<RcSfaExperiment>("ch7.sfa.S6dyn", "S6mov", "Fig. 7.8",
+                                           "RC-SFA-ICA in S6 with 11 moving obstacles: position error (Table 7.3)");
+}
+
+}  // namespace rcnav::experiments::ch7
