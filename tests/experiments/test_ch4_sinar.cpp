@@ -12,20 +12,18 @@
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
+#include "experiment_runs.hpp"
 #include "ring_world.hpp"
 
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
+using rcnav::test::row_named;
 
 namespace {
 
 fs::path ring_map() { return rcnav::test::ring_world_file("ch4"); }
 
-fs::path fresh_dir(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("rcnav_test_ch4_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return rcnav::test::fresh_dir("ch4", name); }
 
 // Overrides shared by every tiny run: the ring world, a fast robot, a tiny reservoir.
 std::vector<std::string> tiny(std::vector<std::string> extra) {
@@ -36,14 +34,7 @@ std::vector<std::string> tiny(std::vector<std::string> extra) {
 }
 
 RunSummary run_tiny(const std::string& id, const std::vector<std::string>& extra) {
-  register_builtin_experiments();
-  const auto e = require_experiment(id);
-  RunOptions o;
-  o.protocol = Protocol::Full;
-  o.overrides = tiny(extra);
-  o.out_dir = fresh_dir(id);
-  o.quiet = true;
-  return run_experiment(*e, o);
+  return rcnav::test::run_with(id, tiny(extra), fresh_dir(id));
 }
 
 void check_rows(const RunSummary& s) {
@@ -59,13 +50,6 @@ void check_rows(const RunSummary& s) {
   }
   for (const auto& f : s.result.figures) REQUIRE(fs::file_size(s.out_dir / f.file) > 200);
   REQUIRE(fs::exists(s.out_dir / "table.csv"));
-}
-
-const ResultRow& row_named(const RunSummary& s, const std::string& prefix) {
-  for (const auto& r : s.result.rows)
-    if (r.metric.rfind(prefix, 0) == 0) return r;
-  FAIL("no row " << prefix);
-  return s.result.rows.front();
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // Chapter 6 (generative RC) experiments: a tiny configuration of each runs end to end on a
-// small ring world written here (independent of the thesis maps); rows, claims and figures
+// small ring world (tests/support/ring_world.hpp, independent of the thesis maps); rows, claims and figures
 // have the right shape, results repeat exactly (also with another thread count), and bad
 // configs fail with clear errors.
 #include <catch2/catch.hpp>
@@ -14,51 +14,18 @@
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/threading.hpp"
+#include "experiment_runs.hpp"
+#include "ring_world.hpp"
 
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
+using rcnav::test::row_named;
 
 namespace {
 
-// A 300 x 200 ring corridor around a central block, with two targets.
-const char* kRing = R"(
-[map]
-name = "ch6-test-ring"
-unit = "du"
-size = [300, 200]
-[start]
-at = [40, 100]
-heading_deg = 90
-[targets]
-policy = "one_random"
-[[wall]]
-rect = [0, 0, 300, 200]
-[[wall]]
-rect = [80, 70, 220, 130]
-[[target]]
-name = "bottom"
-rect = [145, 8, 155, 18]
-[[target]]
-name = "top"
-rect = [145, 182, 155, 192]
-[[location]]
-label = 1
-at = [40, 35]
-)";
+fs::path ring_map() { return rcnav::test::ring_world_file("ch6"); }
 
-fs::path ring_map() {
-  const auto dir = fs::temp_directory_path() / "rcnav_test_ch6";
-  fs::create_directories(dir);
-  const auto p = dir / "ring.toml";
-  std::ofstream(p) << kRing;
-  return p;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("rcnav_test_ch6_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return rcnav::test::fresh_dir("ch6", name); }
 
 // The ring, a fast robot, a tiny reservoir, short decimated data.
 std::vector<std::string> tiny(std::vector<std::string> extra) {
@@ -75,14 +42,7 @@ std::vector<std::string> tiny(std::vector<std::string> extra) {
 }
 
 RunSummary run_tiny(const std::string& id, const std::vector<std::string>& extra = {}) {
-  register_builtin_experiments();
-  const auto e = require_experiment(id);
-  RunOptions o;
-  o.protocol = Protocol::Full;
-  o.overrides = tiny(extra);
-  o.out_dir = fresh_dir(id);
-  o.quiet = true;
-  return run_experiment(*e, o);
+  return rcnav::test::run_with(id, tiny(extra), fresh_dir(id));
 }
 
 void check_rows(const RunSummary& s) {
@@ -97,13 +57,6 @@ void check_rows(const RunSummary& s) {
   }
   for (const auto& f : s.result.figures) REQUIRE(fs::file_size(s.out_dir / f.file) > 200);
   REQUIRE(fs::exists(s.out_dir / "table.csv"));
-}
-
-const ResultRow& row_named(const RunSummary& s, const std::string& prefix) {
-  for (const auto& r : s.result.rows)
-    if (r.metric.rfind(prefix, 0) == 0) return r;
-  FAIL("no row " << prefix);
-  return s.result.rows.front();
 }
 
 }  // namespace

@@ -15,18 +15,16 @@
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
+#include "experiment_runs.hpp"
 #include "ring_world.hpp"
 
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
+using rcnav::test::row_named;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("rcnav_test_ch7_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return rcnav::test::fresh_dir("ch7", name); }
 
 std::vector<std::string> tiny(std::vector<std::string> extra) {
   std::vector<std::string> o = {"world.map=\"" + rcnav::test::ring_world_file("ch7").string() + "\"",
@@ -38,21 +36,7 @@ std::vector<std::string> tiny(std::vector<std::string> extra) {
 }
 
 RunSummary run_tiny(const std::string& id, const std::vector<std::string>& extra, const std::string& dir) {
-  register_builtin_experiments();
-  const auto e = require_experiment(id);
-  RunOptions o;
-  o.protocol = Protocol::Full;
-  o.overrides = tiny(extra);
-  o.out_dir = fresh_dir(dir);
-  o.quiet = true;
-  return run_experiment(*e, o);
-}
-
-const ResultRow& row_named(const RunSummary& s, const std::string& prefix) {
-  for (const auto& r : s.result.rows)
-    if (r.metric.rfind(prefix, 0) == 0) return r;
-  FAIL("no row " << prefix);
-  return s.result.rows.front();
+  return rcnav::test::run_with(id, tiny(extra), fresh_dir(dir));
 }
 
 }  // namespace
