@@ -22,23 +22,11 @@ struct IcaArgs {
   double tol = kernels::FastIcaOptions{}.tolerance;
 };
 
-npy::Array vector_array(const VectorXd& v) {
-  npy::Array a;
-  a.shape = {static_cast<std::size_t>(v.size())};
-  a.data.assign(v.data(), v.data() + v.size());
-  return a;
-}
-
 // The model as .npy files in DIR: mean (n,), unmixing (K, n), kurtosis (K,).
 void save_model(const std::string& dir, const kernels::FastIcaModel& model) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir, ec))
-    throw ArgumentError("--save-model", dir, "cannot create the folder");
-  const std::filesystem::path d(dir);
-  save_array("--save-model", (d / "mean.npy").string(), vector_array(model.mean()));
-  save_array("--save-model", (d / "unmixing.npy").string(), npy::from_matrix(model.unmixing()));
-  save_array("--save-model", (d / "kurtosis.npy").string(), vector_array(model.kurtosis()));
+  save_model_parts("--save-model", dir, {{"mean", vector_array(model.mean())},
+                                         {"unmixing", npy::from_matrix(model.unmixing())},
+                                         {"kurtosis", vector_array(model.kurtosis())}});
 }
 
 void ica(const IcaArgs& a) {

@@ -24,24 +24,12 @@ struct SfaArgs {
 
 constexpr Index kBlockRows = 8192;
 
-npy::Array vector_array(const VectorXd& v) {
-  npy::Array a;
-  a.shape = {static_cast<std::size_t>(v.size())};
-  a.data.assign(v.data(), v.data() + v.size());
-  return a;
-}
-
 // The model as .npy files in DIR: mean (n,), scale (n,), weights (n, K), delta (K,).
 void save_model(const std::string& dir, const kernels::SfaModel& model) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir, ec))
-    throw ArgumentError("--save-model", dir, "cannot create the folder");
-  const std::filesystem::path d(dir);
-  save_array("--save-model", (d / "mean.npy").string(), vector_array(model.mean()));
-  save_array("--save-model", (d / "scale.npy").string(), vector_array(model.scale()));
-  save_array("--save-model", (d / "weights.npy").string(), npy::from_matrix(model.weights()));
-  save_array("--save-model", (d / "delta.npy").string(), vector_array(model.delta()));
+  save_model_parts("--save-model", dir, {{"mean", vector_array(model.mean())},
+                                         {"scale", vector_array(model.scale())},
+                                         {"weights", npy::from_matrix(model.weights())},
+                                         {"delta", vector_array(model.delta())}});
 }
 
 void sfa(const SfaArgs& a) {

@@ -131,4 +131,19 @@ void save_array(const std::string& argument, const std::string& path, const npy:
   }
 }
 
+npy::Array vector_array(const VectorXd& v) {
+  npy::Array a;
+  a.shape = {static_cast<std::size_t>(v.size())};
+  a.data.assign(v.data(), v.data() + v.size());
+  return a;
+}
+
+void save_model_parts(const std::string& argument, const std::string& dir,
+                      const std::vector<std::pair<std::string, npy::Array>>& parts) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir, ec)) throw ArgumentError(argument, dir, "cannot create the folder");
+  for (const auto& [name, array] : parts) save_array(argument, (fs::path(dir) / (name + ".npy")).string(), array);
+}
+
 }  // namespace rcnav::cli

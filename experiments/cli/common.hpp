@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rcnav/kernels/error.hpp"
@@ -91,5 +92,11 @@ std::string number_text(double v);
 void require_output_folder(const std::string& argument, const std::string& path);
 // Writes atomically; IoError becomes an ArgumentError naming the argument.
 void save_array(const std::string& argument, const std::string& path, const npy::Array& a);
+// A 1-D array of shape (n,).
+npy::Array vector_array(const VectorXd& v);
+// Writes named .npy parts of a model into folder `dir` (created if missing), e.g.
+// {{"mean", vector_array(m)}, {"weights", npy::from_matrix(W)}} -> dir/mean.npy, dir/weights.npy.
+void save_model_parts(const std::string& argument, const std::string& dir,
+                      const std::vector<std::pair<std::string, npy::Array>>& parts);
 
 }  // namespace rcnav::cli
