@@ -43,6 +43,38 @@ void BM_Triad(benchmark::State& state) {
 // 12 MiB: L3; 384 MiB: DRAM.
 BENCHMARK(BM_Triad)->ArgsProduct({{48, 768, 1536, 12 * 1024, 384 * 1024}, {1, 2}})->UseRealTime();
 
+// Read-only stream: the sum of an array of range(0) KiB on range(1) threads (static slices,
+// 8 independent vector accumulators). This is the bound of a single-sequence step, which
+// reads W once and writes only n_r values; 2,813 KiB is a 600 x 600 double W.
+void BM_ReadStream(benchmark::State& state) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0)) * 1024 / sizeof(double);
+  const int threads = static_cast<int>(state.range(1));
+  std::vector<double> a(n);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) a[i] = 1.0 / static_cast<double>(i + 1);
+  double total = 0.0;
+  for (auto _ : state) {
+#pragma omp parallel num_threads(threads) reduction(+ : total)
+    {
+      const int t = omp_get_thread_num(), team = omp_get_num_threads();
+      const std::size_t i0 = n * t / team / 64 * 64, i1 = t + 1 == team ? n : n * (t + 1) / team / 64 * 64;
+      typedef double V __attribute__((vector_size(64)));  // 8 doubles; GCC splits it if needed
+      V acc[8] = {};
+      for (std::size_t i = i0; i + 64 <= i1; i += 64)
+        for (int k = 0; k < 8; ++k) {
+          V v;
+          std::memcpy(&v, a.data() + i + 8 * k, sizeof(v));
+          acc[k] += v;
+        }
+      for (const V& v : acc)
+        for (int k = 0; k < 8; ++k) total += v[k];
+    }
+    benchmark::DoNotOptimize(total);
+  }
+  state.counters["bytes"] = benchmark::Counter(static_cast<double>(n * sizeof(double)), benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1024);
+}
+BENCHMARK(BM_ReadStream)->ArgsProduct({{288, 2813, 9 * 1024}, {1, 2}})->UseRealTime();
+
 // Register-resident fused multiply-adds (12 independent vector chains per thread): the
 // arithmetic peak, counted as 2 FLOP per lane per FMA.
 template <class T>

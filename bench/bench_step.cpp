@@ -117,10 +117,11 @@ void BM_Crossover(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_Crossover, double)->Apply(crossover_grid)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Crossover, float)->Apply(crossover_grid)->UseRealTime();
 
-// Harvest: B sequences of 64 steps through a 600-unit reservoir, per sequence-step.
+// Harvest: B sequences of 512 steps through a 600-unit reservoir, per sequence-step (long
+// enough that the once-per-call validation of W, 2.9 MB read, is not a tenth of the time).
 template <class T>
 void BM_Harvest(benchmark::State& state) {
-  const Index n = 600, steps = 64;
+  const Index n = 600, steps = 512;
   const auto B = static_cast<std::size_t>(state.range(0));
   const double density = state.range(1) / 1000.0;
   const auto op = make_operator<T>(n, density, density <= ReservoirMatrix<T>::sparse_crossover_density(n, B) ? Storage::Sparse : Storage::Dense);

@@ -155,10 +155,33 @@ void ReservoirOperator<T>::validate() const {
     throw InvalidArgument(message("form: ", static_cast<int>(form), " is not a LeakForm"));
 }
 
+namespace {
+
+// One step, checked and with its kernels chosen, ready for a team of threads to run: built
+// serially (it may throw), then run by run_step_rows on every thread of the team.
 template <class T>
-void reservoir_step(const ReservoirOperator<T>& op, const Eigen::Ref<const MatrixX<T>>& X,
-                    const Eigen::Ref<const MatrixX<T>>& U, const Eigen::Ref<const MatrixX<T>>& Y,
-                    Eigen::Ref<MatrixX<T>> X_next, StepWorkspace<T>& ws, const MatrixX<T>* noise) {
+struct PreparedStep {
+  const ReservoirOperator<T>* op = nullptr;
+  Index B = 0;
+  Term<T> w, win, wfb;
+  bool any_transpose = false;
+  T* pre = nullptr;
+  Index ldp = 0;
+  const T* x = nullptr;
+  Index ldx = 0;
+  T* x_next = nullptr;
+  Index ld_next = 0;
+  const T* noise = nullptr;
+  Index ld_noise = 0;
+  int threads = 1;  // the team size this step is worth
+};
+
+template <class T>
+PreparedStep<T> prepare_step(const ReservoirOperator<T>& op, const Eigen::Ref<const MatrixX<T>>& X,
+                             const Eigen::Ref<const MatrixX<T>>& U,
+                             const Eigen::Ref<const MatrixX<T>>& Y, Eigen::Ref<MatrixX<T>> X_next,
+                             StepWorkspace<T>& ws, const T* noise, Index ld_noise,
+                             Index noise_rows, Index noise_cols) {
   const Index n = op.size();
   const Index B = X.cols();
   if (n == 0 || op.W.cols() != n)
@@ -178,8 +201,11 @@ void reservoir_step(const ReservoirOperator<T>& op, const Eigen::Ref<const Matri
     if (op.Wfb.rows() != n) check_block("Wfb", op.Wfb.rows(), op.Wfb.cols(), n, op.Wfb.cols());
     check_block("Y", Y.rows(), Y.cols(), op.Wfb.cols(), B);
   }
-  if (noise) check_block("noise", noise->rows(), noise->cols(), n, B);
-  if (B == 0) return;
+  if (noise) check_block("noise", noise_rows, noise_cols, n, B);
+  PreparedStep<T> p;
+  p.op = &op;
+  p.B = B;
+  if (B == 0) return p;
   {
     const T* xb = X.data();
     const T* xe = xb + X.outerStride() * (B - 1) + n;
@@ -187,48 +213,72 @@ void reservoir_step(const ReservoirOperator<T>& op, const Eigen::Ref<const Matri
     const T* ye = yb + X_next.outerStride() * (B - 1) + n;
     if (xb < ye && yb < xe) throw InvalidArgument("X_next: must not alias X");
   }
-
   ws.reserve(n, B);
-  const Term<T> w(op.W, X.data(), X.outerStride(), B, ws.xt);
-  const Term<T> win = has_in ? Term<T>(op.Win, U.data(), U.outerStride(), B, ws.ut) : Term<T>();
-  const Term<T> wfb = has_fb ? Term<T>(op.Wfb, Y.data(), Y.outerStride(), B, ws.yt) : Term<T>();
-  const bool any_transpose = w.t || win.t || wfb.t;
-
-  Index work = w.stored() + (win.active() ? win.stored() : 0) + (wfb.active() ? wfb.stored() : 0);
+  p.w = Term<T>(op.W, X.data(), X.outerStride(), B, ws.xt);
+  if (has_in) p.win = Term<T>(op.Win, U.data(), U.outerStride(), B, ws.ut);
+  if (has_fb) p.wfb = Term<T>(op.Wfb, Y.data(), Y.outerStride(), B, ws.yt);
+  p.any_transpose = p.w.t || p.win.t || p.wfb.t;
+  Index work = p.w.stored() + (p.win.active() ? p.win.stored() : 0) +
+               (p.wfb.active() ? p.wfb.stored() : 0);
   work = (work + 16 * n) * B;  // the tanh update costs roughly 16 multiply-adds per unit
-  const int nt = work < detail::kMinParallelWork ? 1 : kernel_threads();
+  p.threads = work < detail::kMinParallelWork ? 1 : kernel_threads();
+  p.pre = ws.pre.data();
+  p.ldp = ws.pre.outerStride();
+  p.x = X.data();
+  p.ldx = X.outerStride();
+  p.x_next = X_next.data();
+  p.ld_next = X_next.outerStride();
+  p.noise = noise;
+  p.ld_noise = ld_noise;
+  return p;
+}
 
-  T* pre = ws.pre.data();
-  const Index ldp = ws.pre.outerStride();
-  const T* nu = noise ? noise->data() : nullptr;
-  const Index ldnu = noise ? noise->outerStride() : 0;
-  detail::parallel_run(nt, [&](int t, int team) {
-    if (any_transpose) {
-      for (const Term<T>* term : {&w, &win, &wfb}) {
-        if (!term->t) continue;
-        const Index k = term->A->cols();
-        detail::transpose_rows<T>(term->in, term->ld_in, k * t / team, k * (t + 1) / team, B,
-                                  term->t, term->ld_t);
-      }
-      if (team > 1) {
-#pragma omp barrier
-      }
+// Thread t of a team of `team` runs its rows of the step (all threads must call it).
+template <class T>
+void run_step_rows(const PreparedStep<T>& p, int t, int team) noexcept {
+  if (p.B == 0) return;
+  const Index B = p.B;
+  if (p.any_transpose) {
+    for (const Term<T>* term : {&p.w, &p.win, &p.wfb}) {
+      if (!term->t) continue;
+      const Index k = term->A->cols();
+      detail::transpose_rows<T>(term->in, term->ld_in, k * t / team, k * (t + 1) / team, B,
+                                term->t, term->ld_t);
     }
-    Index r0, r1;
-    detail::row_range(op.W, t, team, r0, r1);
-    if (r0 >= r1) return;
-    detail::product_rows(op.W, w.kernel, r0, r1, w.in, w.ld_in, B, w.t, w.ld_t, pre, ldp, false);
-    for (const Term<T>* term : {&win, &wfb})
-      if (term->active())
-        detail::product_rows(*term->A, term->kernel, r0, r1, term->in, term->ld_in, B, term->t,
-                             term->ld_t, pre, ldp, true);
-    if (op.form == LeakForm::After)
-      update_rows<T, LeakForm::After>(op, r0, r1, B, pre, ldp, X.data(), X.outerStride(),
-                                      X_next.data(), X_next.outerStride(), nu, ldnu);
-    else
-      update_rows<T, LeakForm::Over>(op, r0, r1, B, pre, ldp, X.data(), X.outerStride(),
-                                     X_next.data(), X_next.outerStride(), nu, ldnu);
-  });
+    if (team > 1) {
+#pragma omp barrier
+    }
+  }
+  const ReservoirOperator<T>& op = *p.op;
+  Index r0, r1;
+  detail::row_range(op.W, t, team, r0, r1);
+  if (r0 >= r1) return;
+  detail::product_rows(op.W, p.w.kernel, r0, r1, p.w.in, p.w.ld_in, B, p.w.t, p.w.ld_t, p.pre,
+                       p.ldp, false);
+  for (const Term<T>* term : {&p.win, &p.wfb})
+    if (term->active())
+      detail::product_rows(*term->A, term->kernel, r0, r1, term->in, term->ld_in, B, term->t,
+                           term->ld_t, p.pre, p.ldp, true);
+  if (op.form == LeakForm::After)
+    update_rows<T, LeakForm::After>(op, r0, r1, B, p.pre, p.ldp, p.x, p.ldx, p.x_next,
+                                    p.ld_next, p.noise, p.ld_noise);
+  else
+    update_rows<T, LeakForm::Over>(op, r0, r1, B, p.pre, p.ldp, p.x, p.ldx, p.x_next,
+                                   p.ld_next, p.noise, p.ld_noise);
+}
+
+}  // namespace
+
+template <class T>
+void reservoir_step(const ReservoirOperator<T>& op, const Eigen::Ref<const MatrixX<T>>& X,
+                    const Eigen::Ref<const MatrixX<T>>& U, const Eigen::Ref<const MatrixX<T>>& Y,
+                    Eigen::Ref<MatrixX<T>> X_next, StepWorkspace<T>& ws, const MatrixX<T>* noise) {
+  const PreparedStep<T> p =
+      prepare_step<T>(op, X, U, Y, X_next, ws, noise ? noise->data() : nullptr,
+                      noise ? noise->outerStride() : 0, noise ? noise->rows() : 0,
+                      noise ? noise->cols() : 0);
+  if (p.B == 0) return;
+  detail::parallel_run(p.threads, [&](int t, int team) { run_step_rows(p, t, team); });
 }
 
 template <class T>
@@ -261,13 +311,16 @@ void harvest(const ReservoirOperator<T>& op, std::span<const MatrixX<T>> inputs,
 
   const Index nb = static_cast<Index>(B);
   // States are buffered for kChunk steps so that each column of states[b] is written one
-  // whole cache line at a time rather than one element per step.
+  // whole cache line at a time rather than one element per step. The inputs, teacher values
+  // and noise of a chunk are gathered first, so that its kChunk steps run in one OpenMP
+  // region with a barrier between steps: a region per step cost about 3 us of fork and
+  // join, a tenth of a 600-unit single-sequence step (docs/bench_step.md).
   constexpr Index kChunk = 64 / sizeof(T);
   MatrixX<T> chunk(n, nb * kChunk);
   MatrixX<T> carry = MatrixX<T>::Zero(n, nb);  // x[0] = 0, then the last state of a chunk
-  MatrixX<T> U(n_i, nb), Yf = MatrixX<T>::Zero(n_o, nb);
+  MatrixX<T> U(n_i, nb * kChunk), Yf = MatrixX<T>::Zero(n_o, nb * kChunk);
   const bool noisy = options.noise_std > 0.0;
-  MatrixX<T> noise(noisy ? n : 0, noisy ? nb : 0);
+  MatrixX<T> noise(noisy ? n : 0, noisy ? nb * kChunk : 0);
   std::vector<Rng> rngs;
   if (noisy)
     for (Index b = 0; b < nb; ++b)
@@ -276,31 +329,44 @@ void harvest(const ReservoirOperator<T>& op, std::span<const MatrixX<T>> inputs,
   ws.reserve(n, nb);
   const int nt = static_cast<int>(std::min<Index>(kernel_threads(), nb));
   const T noise_std = static_cast<T>(options.noise_std);
+  std::vector<PreparedStep<T>> plan(static_cast<std::size_t>(kChunk));
 
   for (Index t0 = 0; t0 < steps; t0 += kChunk) {
     const Index tc = std::min(kChunk, steps - t0);
     for (Index s = 0; s < tc; ++s) {
       const Index t = t0 + s;
       for (Index b = 0; b < nb; ++b) {
-        if (n_i > 0) U.col(b) = inputs[b].row(t).transpose();
-        if (n_o > 0 && t > 0) Yf.col(b) = teacher[b].row(t - 1).transpose();
+        if (n_i > 0) U.col(s * nb + b) = inputs[b].row(t).transpose();
+        if (n_o > 0 && t > 0) Yf.col(s * nb + b) = teacher[b].row(t - 1).transpose();
       }
-      if (noisy) {
-        // One stream per sequence, n_r normals per step in unit order.
-        detail::parallel_run(nt, [&](int th, int team) {
-          for (Index b = nb * th / team; b < nb * (th + 1) / team; ++b) {
-            T* col = noise.col(b).data();
+    }
+    if (noisy) {
+      // One stream per sequence, n_r normals per step in unit order.
+      detail::parallel_run(nt, [&](int th, int team) {
+        for (Index b = nb * th / team; b < nb * (th + 1) / team; ++b)
+          for (Index s = 0; s < tc; ++s) {
+            T* col = noise.col(s * nb + b).data();
             for (Index i = 0; i < n; ++i) col[i] = noise_std * static_cast<T>(rngs[b].normal());
           }
-        });
-      }
-      auto next = chunk.middleCols(s * nb, nb);
-      if (s == 0)
-        reservoir_step<T>(op, carry, U, Yf, next, ws, noisy ? &noise : nullptr);
-      else
-        reservoir_step<T>(op, chunk.middleCols((s - 1) * nb, nb), U, Yf, next, ws,
-                          noisy ? &noise : nullptr);
+      });
     }
+    for (Index s = 0; s < tc; ++s) {
+      const T* nu = noisy ? noise.col(s * nb).data() : nullptr;
+      auto next = chunk.middleCols(s * nb, nb);
+      auto in = U.middleCols(s * nb, nb);
+      auto fb = Yf.middleCols(s * nb, nb);
+      plan[s] = s == 0 ? prepare_step<T>(op, carry, in, fb, next, ws, nu, n, n, nb)
+                       : prepare_step<T>(op, chunk.middleCols((s - 1) * nb, nb), in, fb, next,
+                                         ws, nu, n, n, nb);
+    }
+    detail::parallel_run(plan[0].threads, [&](int th, int team) {
+      for (Index s = 0; s < tc; ++s) {
+        if (s > 0 && team > 1) {
+#pragma omp barrier
+        }
+        run_step_rows(plan[s], th, team);
+      }
+    });
     carry = chunk.middleCols((tc - 1) * nb, nb);
     detail::parallel_run(nt, [&](int th, int team) {
       for (Index b = nb * th / team; b < nb * (th + 1) / team; ++b) {

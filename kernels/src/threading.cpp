@@ -16,8 +16,11 @@ thread_local int t_serial_depth = 0;
 std::mutex g_control_mutex;
 std::unique_ptr<tbb::global_control> g_tbb_control;  // lives until exit
 
+// Read once: std::thread::hardware_concurrency() opens and parses a sysfs file on every call
+// (glibc), which cost about 10 us per product when kernel_threads() asked it each time.
 int hardware_threads() noexcept {
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  static const int n = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return n;
 }
 }  // namespace
 

@@ -383,6 +383,41 @@ TEST_CASE("harvest and step do not depend on the thread count", "[harvest][threa
   rcnav::set_thread_count(0);
 }
 
+// A single sequence through a reservoir large enough for both threads: harvest runs a chunk
+// of steps in one parallel region with barriers between steps; it must equal the same steps
+// taken one reservoir_step call at a time, exactly, on 1 and 2 threads.
+TEST_CASE("harvest of one long sequence equals step-by-step calls on any thread count", "[harvest][threads]") {
+  const Index n = 320, n_i = 3, n_o = 2, steps = 21;  // not a multiple of the chunk
+  for (Storage storage : {Storage::Dense, Storage::Sparse}) {
+    const Parts p = random_parts(n, n_i, n_o, storage == Storage::Dense ? 1.0 : 0.05, true,
+                                 LeakForm::After, 17);
+    const auto op = make_operator<double>(p, storage);
+    const auto inputs = random_sequences<double>(1, steps, n_i, 5);
+    const auto teacher = random_sequences<double>(1, steps, n_o, 6);
+    HarvestOptions options;
+    options.noise_std = 0.001;
+    options.seed = 77;
+    for (int threads : {1, 2}) {
+      rcnav::set_thread_count(threads);
+      std::vector<MatrixXd> states(1);
+      harvest<double>(op, inputs, teacher, states, options);
+      Rng rng(rcnav::derive_seed(77, {0}));
+      MatrixXd x = MatrixXd::Zero(n, 1), xn(n, 1), nu(n, 1);
+      StepWorkspace<double> ws;
+      bool same = true;
+      for (Index t = 0; t < steps; ++t) {
+        for (Index i = 0; i < n; ++i) nu(i, 0) = 0.001 * rng.normal();
+        const MatrixXd y = t == 0 ? MatrixXd::Zero(n_o, 1) : MatrixXd(teacher[0].row(t - 1).transpose());
+        reservoir_step<double>(op, x, inputs[0].row(t).transpose(), y, xn, ws, &nu);
+        x = xn;
+        same = same && states[0].row(t).transpose() == x.col(0);
+      }
+      CHECK(same);
+    }
+  }
+  rcnav::set_thread_count(0);
+}
+
 TEST_CASE("validate rejects bad leaks, shapes and non-finite values, naming the field", "[validate]") {
   const Parts p = random_parts(6, 2, 1, 1.0, false, LeakForm::After, 1);
   const auto good = make_operator<double>(p);

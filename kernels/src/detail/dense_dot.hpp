@@ -88,12 +88,62 @@ inline void dot_tile_any(int mr, int nr, const T* W, std::ptrdiff_t ldw, const T
 template <class T>
 inline constexpr std::ptrdiff_t kDepthChunk = 4096 / sizeof(T);
 
+// One column (B = 1, the single-sequence step): MR rows of W against x, each row read once
+// from start to end with the depth chunks done inside the tile, so W streams through the
+// prefetchers row by row. Same lane arithmetic, chunk boundaries and summation tree as
+// dot_tile, so the result equals the batched kernel's bit for bit (tests/kernels).
+template <class T, int MR>
+inline void dot_column_tile(const T* W, std::ptrdiff_t ldw, const T* x, std::ptrdiff_t K,
+                            T* y, bool accumulate) noexcept {
+  using V = Vec<T>;
+  constexpr int L = kLanes<T>;
+  for (std::ptrdiff_t k0 = 0; k0 < K; k0 += kDepthChunk<T>) {
+    const std::ptrdiff_t kc = std::min(kDepthChunk<T>, K - k0);
+    const bool add = k0 > 0 || accumulate;
+    const T* Wk = W + k0;
+    const T* xk = x + k0;
+    V acc[MR];
+    for (int r = 0; r < MR; ++r) acc[r] = V{};
+    std::ptrdiff_t k = 0;
+    for (; k + L <= kc; k += L) {
+      const V xv = load<T>(xk + k);
+      for (int r = 0; r < MR; ++r) acc[r] += load<T>(Wk + r * ldw + k) * xv;
+    }
+    if (k < kc) {
+      const int count = static_cast<int>(kc - k);
+      const V xv = load_partial<T>(xk + k, count);
+      for (int r = 0; r < MR; ++r) acc[r] += load_partial<T>(Wk + r * ldw + k, count) * xv;
+    }
+    for (int r = 0; r < MR; ++r) {
+      const T s = horizontal_sum<T>(acc[r]);
+      y[r] = add ? y[r] + s : s;
+    }
+  }
+}
+
+// Rows per single-column tile: 8 accumulators and x fit any register file; measured 4 %
+// faster than 4 or 12 rows at n_r = 600 (docs/bench_step.md).
+inline constexpr int kColumnTileRows = 8;
+
+template <class T>
+void dense_dot_column(const T* W, std::ptrdiff_t ldw, std::ptrdiff_t K, std::ptrdiff_t r0,
+                      std::ptrdiff_t r1, const T* x, T* y, bool accumulate) noexcept {
+  std::ptrdiff_t i = r0;
+  for (; i + kColumnTileRows <= r1; i += kColumnTileRows)
+    dot_column_tile<T, kColumnTileRows>(W + i * ldw, ldw, x, K, y + i, accumulate);
+  for (; i < r1; ++i) dot_column_tile<T, 1>(W + i * ldw, ldw, x, K, y + i, accumulate);
+}
+
 // Rows [r0, r1) of Y (+)= W X. W: row-major, row i at W + i * ldw, K columns. X: K x B
 // column-major (column j at X + j * ldx). Y: column-major, Y(i, j) at Y[i + j * ldy].
 template <class T>
 void dense_dot_rows(const T* W, std::ptrdiff_t ldw, std::ptrdiff_t K, std::ptrdiff_t r0,
                     std::ptrdiff_t r1, const T* X, std::ptrdiff_t ldx, std::ptrdiff_t B, T* Y,
                     std::ptrdiff_t ldy, bool accumulate) noexcept {
+  if (B == 1) {
+    dense_dot_column<T>(W, ldw, K, r0, r1, X, Y, accumulate);
+    return;
+  }
   for (std::ptrdiff_t k0 = 0; k0 < K; k0 += kDepthChunk<T>) {
     const std::ptrdiff_t kc = std::min(kDepthChunk<T>, K - k0);
     const bool add = k0 > 0 || accumulate;
