@@ -125,5 +125,3 @@ BENCHMARK(BM_ClosedLoopStep)
     ->UseRealTime();
 
 }  // namespace
-
-BENCHMARK_MAIN();

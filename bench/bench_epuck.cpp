@@ -76,5 +76,3 @@ BENCHMARK(BM_EpuckParallel64)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Us
 BENCHMARK(BM_EpuckParallel64)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -133,5 +133,3 @@ BENCHMARK_TEMPLATE(BM_PeakGemm, double)->ArgsProduct({{2000}, {1, 2}})->UseRealT
 BENCHMARK_TEMPLATE(BM_PeakGemm, float)->ArgsProduct({{2000}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

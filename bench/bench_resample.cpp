@@ -59,5 +59,3 @@ BENCHMARK(BM_Resample)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_Decimate)->Args({500000, 8, 10})->Unit(benchmark::kMillisecond)->UseRealTime();
-
-BENCHMARK_MAIN();

@@ -298,5 +298,3 @@ BENCHMARK(BM_RidgeSolveOnly)->Arg(409)->Arg(636)->Arg(1209)->Unit(benchmark::kMi
 BENCHMARK(BM_RidgePathBuild)->Arg(409)->Arg(636)->Arg(1209)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EigenSelfAdjointEigen)->Arg(409)->Arg(636)->Arg(1209)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RidgePathSolve)->Arg(409)->Arg(636)->Arg(1209)->Unit(benchmark::kMicrosecond);
-
-BENCHMARK_MAIN();

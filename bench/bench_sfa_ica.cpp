@@ -14,13 +14,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
-#include <string_view>
 #include <utility>
 
 #include "rcnav/kernels/fastica.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/sfa.hpp"
-#include "rcnav/kernels/threading.hpp"
 #pragma GCC diagnostic pop
 
 namespace {
@@ -132,21 +130,3 @@ void BM_FastIca(benchmark::State& state) {
 BENCHMARK(BM_SfaFit)->Args({3000, 317})->Args({172800, 608})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SfaFitTransform)->Args({3000, 317})->Args({172800, 608})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FastIca)->Args({172800, 0})->Args({172800, 1})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(2);
-
-// --rcnav_threads=N sets rcnav's thread count (default: all hardware threads).
-int main(int argc, char** argv) {
-  int kept = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg.starts_with("--rcnav_threads="))
-      rcnav::set_thread_count(std::atoi(argv[i] + 16));
-    else
-      argv[kept++] = argv[i];
-  }
-  argc = kept;
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

@@ -87,5 +87,3 @@ void Batch(benchmark::State& state) {
 BENCHMARK(Batch)->Args({64, 1})->Args({64, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <span>
-#include <string_view>
 #include <vector>
 
 #include "rcnav/kernels/random.hpp"
@@ -252,21 +251,3 @@ BENCHMARK_TEMPLATE(BM_StdTanh, double);
 BENCHMARK_TEMPLATE(BM_StdTanh, float);
 
 }  // namespace
-
-// --rcnav_threads=N sets rcnav's thread count (default: all hardware threads).
-int main(int argc, char** argv) {
-  int kept = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg.starts_with("--rcnav_threads="))
-      rcnav::set_thread_count(std::atoi(argv[i] + 16));
-    else
-      argv[kept++] = argv[i];
-  }
-  argc = kept;
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

@@ -10,21 +10,11 @@
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/ridge.hpp"
+#include "random_data.hpp"
 
 using namespace rcnav;
 using namespace rcnav::engine;
-
-namespace {
-
-MatrixXd random_matrix(Index rows, Index cols, std::uint64_t seed) {
-  Rng rng(seed);
-  MatrixXd m(rows, cols);
-  for (Index i = 0; i < rows; ++i)
-    for (Index j = 0; j < cols; ++j) m(i, j) = rng.uniform(-1.0, 1.0);
-  return m;
-}
-
-}  // namespace
+using rcnav::test::random_matrix;
 
 TEST_CASE("contiguous blocks cover the rows; the first rows mod k blocks are one longer", "[cv]") {
   CHECK(contiguous_blocks(10, 3) == std::vector<Block>{{0, 4}, {4, 7}, {7, 10}});

@@ -9,19 +9,13 @@
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
+#include "random_data.hpp"
 
 using namespace rcnav;
 using namespace rcnav::engine;
+using rcnav::test::random_matrix;
 
 namespace {
-
-MatrixXd random_matrix(Index rows, Index cols, std::uint64_t seed) {
-  Rng rng(seed);
-  MatrixXd m(rows, cols);
-  for (Index i = 0; i < rows; ++i)
-    for (Index j = 0; j < cols; ++j) m(i, j) = rng.uniform(-1.0, 1.0);
-  return m;
-}
 
 // A real evaluation: train on a delayed-product task, score on fresh data.
 MetricValues evaluate(const ReservoirSpec& spec, int) {

@@ -7,19 +7,13 @@
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
+#include "random_data.hpp"
 
 using namespace rcnav;
 using namespace rcnav::engine;
+using rcnav::test::random_matrix;
 
 namespace {
-
-MatrixXd random_matrix(Index rows, Index cols, std::uint64_t seed, double scale = 1.0) {
-  Rng rng(seed);
-  MatrixXd m(rows, cols);
-  for (Index i = 0; i < rows; ++i)
-    for (Index j = 0; j < cols; ++j) m(i, j) = scale * rng.uniform(-1.0, 1.0);
-  return m;
-}
 
 // A 4-unit model with inputs, feedback, bias and per-unit leak rates.
 Esn tiny_model(LeakForm form, ReservoirSpec spec = {}) {

@@ -9,20 +9,14 @@
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/npy.hpp"
 #include "rcnav/kernels/random.hpp"
+#include "random_data.hpp"
 
 using namespace rcnav;
 using namespace rcnav::engine;
+using rcnav::test::random_matrix;
 namespace fs = std::filesystem;
 
 namespace {
-
-MatrixXd random_matrix(Index rows, Index cols, std::uint64_t seed) {
-  Rng rng(seed);
-  MatrixXd m(rows, cols);
-  for (Index i = 0; i < rows; ++i)
-    for (Index j = 0; j < cols; ++j) m(i, j) = rng.uniform(-1.0, 1.0);
-  return m;
-}
 
 fs::path fresh_folder(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("rcnav_test_model_io_" + name);

@@ -18,20 +18,14 @@
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/ridge.hpp"
 #include "rcnav/kernels/threading.hpp"
+#include "random_data.hpp"
 #pragma GCC diagnostic pop
 
 using namespace rcnav;
 using namespace rcnav::kernels;
+using rcnav::test::random_normal_matrix;
 
 namespace {
-
-MatrixXd random_matrix(Index rows, Index cols, std::uint64_t seed) {
-  Rng rng(seed);
-  MatrixXd M(rows, cols);
-  for (Index j = 0; j < cols; ++j)
-    for (Index i = 0; i < rows; ++i) M(i, j) = rng.normal();
-  return M;
-}
 
 // Random features with a last column of ones (the bias), and targets depending on them.
 struct Problem {
@@ -41,11 +35,11 @@ struct Problem {
 
 Problem make_problem(Index rows, Index features, Index outputs, std::uint64_t seed) {
   Problem p;
-  p.X = random_matrix(rows, features, seed);
+  p.X = random_normal_matrix(rows, features, seed);
   p.X.col(features - 1).setOnes();
   p.bias = features - 1;
-  const MatrixXd W = random_matrix(features, outputs, seed + 1);
-  p.Y = p.X * W + 0.1 * random_matrix(rows, outputs, seed + 2);
+  const MatrixXd W = random_normal_matrix(features, outputs, seed + 1);
+  p.Y = p.X * W + 0.1 * random_normal_matrix(rows, outputs, seed + 2);
   return p;
 }
 
@@ -127,7 +121,7 @@ TEST_CASE("the bias column is not penalised: a constant added to Y moves only th
 
 TEST_CASE("Gram sums equal X'X, X'Y and diag(Y'Y) computed directly", "[ridge]") {
   // 9,000 rows and 170 columns: more than one row chunk (8,192) and one column tile (160).
-  const MatrixXd X = random_matrix(9000, 170, 41), Y = random_matrix(9000, 3, 42);
+  const MatrixXd X = random_normal_matrix(9000, 170, 41), Y = random_normal_matrix(9000, 3, 42);
   const GramAccumulator g = gram_of(X, Y);
   REQUIRE(g.samples() == 9000);
   REQUIRE(rel_diff(g.xtx(), X.transpose() * X) < 1e-13);
@@ -137,7 +131,7 @@ TEST_CASE("Gram sums equal X'X, X'Y and diag(Y'Y) computed directly", "[ridge]")
 }
 
 TEST_CASE("streaming in blocks equals one block, and merge equals one accumulation", "[ridge]") {
-  const MatrixXd X = random_matrix(700, 30, 51), Y = random_matrix(700, 2, 52);
+  const MatrixXd X = random_normal_matrix(700, 30, 51), Y = random_normal_matrix(700, 2, 52);
   const GramAccumulator whole = gram_of(X, Y);
 
   GramAccumulator blocks(30, 2);
@@ -171,7 +165,7 @@ TEST_CASE("streaming in blocks equals one block, and merge equals one accumulati
 }
 
 TEST_CASE("Gram sums and solutions do not depend on the thread count", "[ridge][threads]") {
-  const MatrixXd X = random_matrix(8500, 200, 61), Y = random_matrix(8500, 2, 62);
+  const MatrixXd X = random_normal_matrix(8500, 200, 61), Y = random_normal_matrix(8500, 2, 62);
   set_thread_count(1);
   const GramAccumulator g1 = gram_of(X, Y);
   set_thread_count(2);

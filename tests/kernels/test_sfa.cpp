@@ -17,22 +17,16 @@
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/sfa.hpp"
 #include "rcnav/kernels/threading.hpp"
+#include "random_data.hpp"
 #pragma GCC diagnostic pop
 
 using namespace rcnav;
 using namespace rcnav::kernels;
+using rcnav::test::random_normal_matrix;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-MatrixXd random_matrix(Index rows, Index cols, std::uint64_t seed) {
-  Rng rng(seed);
-  MatrixXd M(rows, cols);
-  for (Index j = 0; j < cols; ++j)
-    for (Index i = 0; i < rows; ++i) M(i, j) = rng.normal();
-  return M;
-}
 
 // Sources: column 0 is slow (one period over the series), the others fast sines and noise.
 MatrixXd sources(Index T, Index n, std::uint64_t seed) {
@@ -50,7 +44,7 @@ MatrixXd sources(Index T, Index n, std::uint64_t seed) {
 
 // Mixed observation: S A' + offset (so that centring and scaling matter).
 MatrixXd mixture(const MatrixXd& S, std::uint64_t seed) {
-  const MatrixXd A = random_matrix(S.cols(), S.cols(), seed);
+  const MatrixXd A = random_normal_matrix(S.cols(), S.cols(), seed);
   MatrixXd X = S * A.transpose();
   for (Index j = 0; j < X.cols(); ++j) X.col(j).array() += 3.0 * static_cast<double>(j) - 5.0;
   return X;

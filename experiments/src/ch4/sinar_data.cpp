@@ -46,15 +46,20 @@ ExplorerOptions explorer_from_config(const Config& config) {
 
 sims::Recording record_run(const Config& config, const std::shared_ptr<const sims::WorldGeometry>& geometry,
                            std::uint64_t seed, std::int64_t steps, const StepHook& hook) {
+  return record_run_with(robot_from_config(config), config, geometry, seed, steps, hook);
+}
+
+sims::Recording record_run_with(const sims::sinar::RobotOptions& robot_options, const Config& config,
+                                const std::shared_ptr<const sims::WorldGeometry>& geometry,
+                                std::uint64_t seed, std::int64_t steps, const StepHook& hook) {
   if (steps < 1) throw InvalidArgument("data.steps: " + std::to_string(steps) + " must be >= 1");
-  const auto robot_options = robot_from_config(config);
   auto controller_options = explorer_from_config(config);
   controller_options.max_turn_deg = robot_options.max_turn_deg;
   sims::sinar::SinarSim sim(geometry, robot_options, seed);
   ExplorerController controller(sim, controller_options);
   controller.reset(derive_seed(seed, {7}));
   sims::EventTracker events(geometry->spec());
-  sims::Recording rec(robot_options.sensors, 0);
+  sims::Recording rec(robot_options.sensors, robot_options.colour_sensors ? robot_options.sensors : 0);
   rec.reserve(static_cast<std::size_t>(steps));
   for (std::int64_t t = 0; t < steps; ++t) {
     if (hook) hook(t, sim);

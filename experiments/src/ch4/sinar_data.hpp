@@ -36,6 +36,12 @@ using StepHook = std::function<void(std::int64_t step, sims::RobotSim& robot)>;
 sims::Recording record_run(const Config& config, const std::shared_ptr<const sims::WorldGeometry>& geometry,
                            std::uint64_t seed, std::int64_t steps, const StepHook& hook = {});
 
+// The same run with the robot given explicitly (e.g. with colour sensors added); the
+// controller still comes from config. Colour readings are recorded when the robot has them.
+sims::Recording record_run_with(const sims::sinar::RobotOptions& robot_options, const Config& config,
+                                const std::shared_ptr<const sims::WorldGeometry>& geometry,
+                                std::uint64_t seed, std::int64_t steps, const StepHook& hook = {});
+
 // Network inputs, one row per step: the distance readings (as the robot sensed them, noisy),
 // and with `with_turn` the applied direction adjustment divided by the robot's maximum turn
 // (in [-1, 1]): n_i = 17 + 1 for SINAR (Tables 4.2, 4.5), 17 (Table 4.4).

@@ -26,27 +26,7 @@ sims::Recording record_sinar(const Config& config, const std::shared_ptr<const s
   if (config.has("robot.colour_noise"))
     robot_options.noise.colour_std = config.number_in("robot.colour_noise", 0.0, 10.0);
   robot_options.validate();
-  auto controller_options = ch4::explorer_from_config(config);
-  controller_options.max_turn_deg = robot_options.max_turn_deg;
-  // The same streams as ch4::record_run: world/robot from `seed`, controller from {seed, 7}.
-  sims::sinar::SinarSim sim(geometry, robot_options, seed);
-  ch4::ExplorerController controller(sim, controller_options);
-  controller.reset(derive_seed(seed, {7}));
-  sims::EventTracker events(geometry->spec());
-  sims::Recording rec(robot_options.sensors, robot_options.sensors);
-  rec.reserve(static_cast<std::size_t>(steps));
-  for (std::int64_t t = 0; t < steps; ++t) {
-    const sims::Observation& obs = sim.sense();
-    const sims::Pose pose = obs.pose;
-    sims::Labels labels;
-    labels.location = geometry->location_at(pose.position());
-    labels.room = geometry->room_at(pose.position());
-    labels.event = events.update(pose);
-    const sims::Action action = controller.act(obs);
-    const sims::StepOutcome outcome = sim.step(action, false);
-    rec.append(obs, action, sim.last_applied(), labels, outcome);
-  }
-  return rec;
+  return ch4::record_run_with(robot_options, config, geometry, seed, steps);
 }
 
 MatrixXd colour_codes(const sims::Recording& rec) {
