@@ -352,6 +352,8 @@ void harvest(const ReservoirOperator<T>& op, std::span<const MatrixX<T>> inputs,
     }
     for (Index s = 0; s < tc; ++s) {
       const T* nu = noisy ? noise.col(s * nb).data() : nullptr;
+      // Plain column blocks of column-major matrices: they bind to the Refs without a copy,
+      // so the pointers a PreparedStep keeps stay valid after prepare_step returns.
       auto next = chunk.middleCols(s * nb, nb);
       auto in = U.middleCols(s * nb, nb);
       auto fb = Yf.middleCols(s * nb, nb);
