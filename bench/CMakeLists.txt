@@ -10,5 +10,5 @@ target_link_libraries(rcnav_bench_main PUBLIC rcnav::kernels benchmark::benchmar
 foreach(src ${benches})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE rcnav_bench_main ${_bench_libs} benchmark::benchmark ${BLAS_LIBRARIES} rcnav_flags)
+  target_link_libraries(${name} PRIVATE rcnav_bench_main ${_bench_libs} ${BLAS_LIBRARIES})
 endforeach()

@@ -233,10 +233,9 @@ PreparedStep<T> prepare_step(const ReservoirOperator<T>& op, const Eigen::Ref<co
   return p;
 }
 
-// Thread t of a team of `team` runs its rows of the step (all threads must call it).
+// Thread t of a team of `team` runs its rows of the step (all threads must call it; B > 0).
 template <class T>
 void run_step_rows(const PreparedStep<T>& p, int t, int team) noexcept {
-  if (p.B == 0) return;
   const Index B = p.B;
   if (p.any_transpose) {
     for (const Term<T>* term : {&p.w, &p.win, &p.wfb}) {

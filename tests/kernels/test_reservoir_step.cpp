@@ -389,7 +389,8 @@ TEST_CASE("harvest and step do not depend on the thread count", "[harvest][threa
 TEST_CASE("harvest of one long sequence equals step-by-step calls on any thread count", "[harvest][threads]") {
   const Index n = 320, n_i = 3, n_o = 2, steps = 21;  // not a multiple of the chunk
   for (Storage storage : {Storage::Dense, Storage::Sparse}) {
-    const Parts p = random_parts(n, n_i, n_o, storage == Storage::Dense ? 1.0 : 0.05, true,
+    // Densities high enough that both storages pass the parallel-work threshold (two threads).
+    const Parts p = random_parts(n, n_i, n_o, storage == Storage::Dense ? 1.0 : 0.3, true,
                                  LeakForm::After, 17);
     const auto op = make_operator<double>(p, storage);
     const auto inputs = random_sequences<double>(1, steps, n_i, 5);
