@@ -134,16 +134,16 @@ TEST_CASE("S4: the front sensors cannot see the end of the long corridor", "[sim
   REQUIRE(rec.collisions() <= 20);
 }
 
-TEST_CASE("S5: blinking objects at locations 8 and 30, six rooms", "[sims][worlds]") {
+TEST_CASE("S5: one complex room, blinking objects at locations 8 and 30 that close its passages", "[sims][worlds]") {
   auto g = world("S5");
   const MapSpec& m = g->spec();
   REQUIRE(m.blinkers.size() == 2);
   REQUIRE(g->location_at(m.blinkers[0].shape.bounds().centre()) == 8);
   REQUIRE(g->location_at(m.blinkers[1].shape.bounds().centre()) == 30);
   REQUIRE(m.locations.size() >= 30);
-  REQUIRE(m.rooms.size() == 6);
+  REQUIRE(m.rooms.size() == 3);
   const Recording rec = navigate("S5", 40000, 7);
-  REQUIRE(distinct(rec.room()) == 6);
+  REQUIRE(distinct(rec.room()) == 3);
   REQUIRE(rec.captures() >= 5);
 }
 
