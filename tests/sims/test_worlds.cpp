@@ -98,6 +98,18 @@ TEST_CASE("S3: a blinker in the middle, targets at both ends, four events", "[si
   // Events 2 and 3 are mirror images about the middle.
   const Box e2 = m.events[1].shape.bounds(), e3 = m.events[2].shape.bounds();
   REQUIRE(e2.lo.x - m.width / 2 == Approx(m.width / 2 - e3.hi.x));
+  // The middle is marked by a recess in the north wall above the blinker (30 d.u. deep,
+  // symmetric about the middle), beyond sensor range of both bends; elsewhere the wall is
+  // 40 d.u. north of the corridor's centre line.
+  const WorldGeometry g(m);
+  const auto north_wall = [&](double x) {
+    int wall = -1;
+    return g.walls().cast({x, 60}, {0, 1}, 300, &wall);
+  };
+  REQUIRE(north_wall(m.width / 2 - 20) == Approx(70));
+  REQUIRE(north_wall(m.width / 2 + 20) == Approx(70));
+  REQUIRE(north_wall(m.width / 2 - 100) == Approx(40));
+  REQUIRE(north_wall(m.width / 2 + 100) == Approx(40));
   const Recording rec = navigate("S3", 60000, 5);
   REQUIRE(rec.captures() >= 6);  // shuttles between the ends
   std::set<int> events(rec.event().begin(), rec.event().end());
