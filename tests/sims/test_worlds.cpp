@@ -207,7 +207,7 @@ TEST_CASE("S6mov: eleven slowly moving obstacles", "[sims][worlds]") {
   REQUIRE(m.locations.size() == 64);
 }
 
-TEST_CASE("S7: four-fold symmetric, 29 locations, 27->26 looks like 22->24", "[sims][worlds]") {
+TEST_CASE("S7: four-fold symmetric layout, 29 locations, 27->26 looks like 22->24, no room a copy of another", "[sims][worlds]") {
   auto g = world("S7");
   const MapSpec& m = g->spec();
   REQUIRE(m.locations.size() == 29);
@@ -236,5 +236,19 @@ TEST_CASE("S7: four-fold symmetric, 29 locations, 27->26 looks like 22->24", "[s
     const std::vector<double> d1(one.sense().distance.begin(), one.sense().distance.end());
     const std::vector<double> d2(two.sense().distance.begin(), two.sense().distance.end());
     for (std::size_t i = 0; i < d1.size(); ++i) REQUIRE(d1[i] == Approx(d2[i]).margin(1e-9));
+  }
+  // Yet no quarter turn maps the walls onto themselves: some wall corner has no counterpart
+  // (an exactly symmetric map could never be told apart by any sensor stream).
+  std::vector<Vec2> corners;
+  for (const auto& w : m.walls)
+    for (const auto& p : w.shape.points) corners.push_back(p);
+  for (int turn = 1; turn < 4; ++turn) {
+    int unmatched = 0;
+    for (const Vec2& p : corners) {
+      bool found = false;
+      for (const Vec2& q : corners) found = found || norm(rot(p, turn) - q) < 1e-6;
+      unmatched += found ? 0 : 1;
+    }
+    REQUIRE(unmatched > 0);
   }
 }
