@@ -8,6 +8,7 @@
 
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/resample.hpp"
 
 namespace rcnav::engine {
 namespace {
@@ -157,10 +158,11 @@ CrossValidationResult cross_validate(const Esn& esn, const MatrixXd& inputs,
   const MatrixXd eval_rate = original ? MatrixXd() : downsample(spec, eval);
   const MatrixXd& E = original ? eval : eval_rate;
   const Index score_rows = E.rows();
-  auto to_score_rows = [&](Block b) {
-    return Block{std::min(b.begin * d, score_rows), std::min(b.end * d, score_rows)};
-  };
-  const Index score_warmup = std::min(warmup * d, score_rows);
+  // Reservoir rows [a, b) stand for the original rows upsample() gives them.
+  const Index rows_rr = Z_eval.rows();
+  auto boundary = [&](Index k) { return original ? kernels::nearest_row_begin(k, static_cast<int>(d), rows_rr, score_rows) : std::min(k, score_rows); };
+  auto to_score_rows = [&](Block b) { return Block{boundary(b.begin), boundary(b.end)}; };
+  const Index score_warmup = boundary(std::min<Index>(warmup, rows_rr));
 
   CrossValidationResult result;
   for (std::size_t k = 0; k < blocks.size(); ++k) {

@@ -130,7 +130,7 @@ MatrixXd downsample(const ReservoirSpec& spec, const Eigen::Ref<const MatrixXd>&
 
 MatrixXd upsample(const ReservoirSpec& spec, const Eigen::Ref<const MatrixXd>& y, Index length) {
   if (spec.downsample <= 1 && y.rows() == length) return y;
-  return kernels::upsample_hold(y, spec.downsample, length);
+  return kernels::upsample_nearest(y, spec.downsample, length);
 }
 
 void harvest_blocks(const Esn& esn, std::span<const MatrixXd> inputs,

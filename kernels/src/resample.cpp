@@ -193,4 +193,25 @@ MatrixXd upsample_hold(const Eigen::Ref<const MatrixXd>& y, int factor, Index le
   return out;
 }
 
+MatrixXd upsample_nearest(const Eigen::Ref<const MatrixXd>& y, int factor, Index length) {
+  if (factor < 1)
+    throw InvalidArgument("upsample_nearest: factor = " + std::to_string(factor) + " must be >= 1");
+  if (length < 0)
+    throw InvalidArgument("upsample_nearest: length = " + std::to_string(length) + " must be >= 0");
+  if (y.rows() == 0 && length > 0)
+    throw InvalidArgument("upsample_nearest: y has no rows to hold for length = " + std::to_string(length));
+  MatrixXd out(length, y.cols());
+  const Index half = factor / 2;
+  for (Index t = 0; t < length; ++t) out.row(t) = y.row(std::min((t + half) / factor, y.rows() - 1));
+  return out;
+}
+
+Index nearest_row_begin(Index k, int factor, Index rows, Index length) {
+  if (factor < 1)
+    throw InvalidArgument("nearest_row_begin: factor = " + std::to_string(factor) + " must be >= 1");
+  if (k <= 0) return 0;
+  if (k >= rows) return length;
+  return std::clamp<Index>(k * factor - factor / 2, 0, length);
+}
+
 }  // namespace rcnav::kernels

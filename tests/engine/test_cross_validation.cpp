@@ -105,11 +105,13 @@ TEST_CASE("classification CV with d_t > 1 scores upsampled outputs at the origin
   o.folds = 8;
   const CrossValidationResult cv = cross_validate(esn, U, fisher_relabel(targets), targets, o);
   REQUIRE(cv.folds.size() == 8);
-  // 600 reservoir rows in 8 blocks of 75; scored over 75 * 4 = 300 original rows each
-  // (warm-up: 10 reservoir rows = 40 original rows, in the first block).
-  CHECK(cv.folds[0].test_scores.samples == 300 - 40);
+  // 600 reservoir rows in 8 blocks of 75; scored over the 75 * 4 = 300 original rows each
+  // block stands for, shifted back by 2 (each original row takes its nearest reservoir row);
+  // the warm-up (10 reservoir rows) covers original rows [0, 38).
+  CHECK(cv.folds[0].test_scores.samples == 298 - 38);
   CHECK(cv.folds[3].test_scores.samples == 300);
-  CHECK(cv.folds[3].train.samples == 2400 - 300 - 40);
+  CHECK(cv.folds[7].test_scores.samples == 302);
+  CHECK(cv.folds[3].train.samples == 2400 - 300 - 38);
   CHECK(cv.mean_test.classification_rate > 0.9);
   CHECK(cv.mean_test.true_positive_rate.size() == 2);
   CHECK(std::isnan(cv.mean_test.nmse));

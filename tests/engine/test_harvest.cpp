@@ -180,10 +180,13 @@ TEST_CASE("downsampling: decimation keeps every d-th row; resample length is cei
   CHECK(d.row(2) == x.row(8));
   spec.downsample_mode = DownsampleMode::Resample;
   CHECK(downsample(spec, random_matrix(101, 2, 9)).rows() == 26);
+  // Each original row takes the nearest reservoir row (row k stands at time 4k).
   const MatrixXd up = upsample(spec, d, 10);
   REQUIRE(up.rows() == 10);
-  CHECK(up.row(3) == d.row(0));
-  CHECK(up.row(4) == d.row(1));
+  CHECK(up.row(1) == d.row(0));
+  CHECK(up.row(2) == d.row(1));
+  CHECK(up.row(5) == d.row(1));
+  CHECK(up.row(6) == d.row(2));
   CHECK(up.row(9) == d.row(2));
 
   // The harvest of a downsampled model equals a harvest of the downsampled inputs.

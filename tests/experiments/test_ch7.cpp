@@ -74,7 +74,9 @@ TEST_CASE("ch7.sfa.S6 decodes positions from ICA place cells on a tiny configura
   REQUIRE(s.result.claims.size() == 2);
   REQUIRE(s.result.figures.size() >= 8);
   for (const auto& f : s.result.figures) REQUIRE(fs::file_size(s.out_dir / f.file) > 200);
-  REQUIRE(s.result.details["test_rows"] == 4000);  // the last sixth of 24,000 steps
+  // The last sixth of 24,000 steps, plus the d_t / 2 = 5 rows before it whose nearest
+  // reservoir-rate sample is the first test sample.
+  REQUIRE(s.result.details["test_rows"] == 4005);
   // Same seed, same numbers.
   REQUIRE(run_tiny("ch7.sfa.S6", {}, "run2").result.rows[0].rcnav_mean == ica.rcnav_mean);
 }
@@ -126,7 +128,9 @@ TEST_CASE("the RC-SFA-ICA pipeline localises from inputs that depend smoothly on
   s.grid.x_max = 100, s.grid.y_max = 80, s.grid.cell_size = 10;
   const auto o = rcnav::experiments::ch7::run_rc_sfa(s, u, pos, 5);
   INFO("ICA error " << o.ica_error << ", SFA error " << o.sfa_error);
-  REQUIRE(o.decoded.rows() == T - 25000);  // 5/6 of 6,000 samples train, held back to 5 steps each
+  // 5/6 of 6,000 samples train; each sample stands for the 5 original rows nearest to it, so
+  // the test rows start d_t / 2 = 2 rows before step 25,000.
+  REQUIRE(o.decoded.rows() == T - 25000 + 2);
   CHECK(o.ica_error < 15.0);
   CHECK(o.sfa_error < 15.0);
   REQUIRE(o.ica_fields.cols() == 24);

@@ -275,3 +275,47 @@ TEST_CASE("upsample_hold repeats rows and cuts or pads to the length", "[upsampl
   REQUIRE_THROWS_AS(upsample_hold(y, 2, -1), InvalidArgument);
   REQUIRE_THROWS_AS(upsample_hold(MatrixXd(0, 1), 2, 3), InvalidArgument);
 }
+
+TEST_CASE("upsample_nearest gives each original row the nearest reservoir row", "[upsample]") {
+  MatrixXd y(3, 1);
+  y << 1, 2, 3;
+  // factor 4: reservoir row k stands at original time 4k, so rows 0-1 -> 1, 2-5 -> 2, 6.. -> 3.
+  const MatrixXd a = upsample_nearest(y, 4, 12);
+  const std::vector<double> want{1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3};
+  REQUIRE(a.rows() == 12);
+  for (Index t = 0; t < 12; ++t) REQUIRE(a(t, 0) == want[static_cast<std::size_t>(t)]);
+  // Odd factor: the window is centred (3k - 1 .. 3k + 1).
+  const MatrixXd b = upsample_nearest(y, 3, 7);
+  REQUIRE(b(1, 0) == 1);
+  REQUIRE(b(2, 0) == 2);
+  REQUIRE(b(4, 0) == 2);
+  REQUIRE(b(5, 0) == 3);
+  REQUIRE(upsample_nearest(y, 1, 3) == y);
+  // The aligned inverse of decimate: decimating the upsampled rows gives them back.
+  REQUIRE(decimate(upsample_nearest(y, 4, 12), 4) == y);
+  REQUIRE(decimate(upsample_nearest(y, 5, 15), 5) == y);
+  REQUIRE_THROWS_AS(upsample_nearest(y, 0, 3), InvalidArgument);
+  REQUIRE_THROWS_AS(upsample_nearest(y, 2, -1), InvalidArgument);
+  REQUIRE_THROWS_AS(upsample_nearest(MatrixXd(0, 1), 2, 3), InvalidArgument);
+}
+
+TEST_CASE("nearest_row_begin delimits the original rows upsample_nearest gives each reservoir row",
+          "[upsample]") {
+  for (int factor : {1, 2, 3, 4, 7, 50}) {
+    for (Index rows : {1, 2, 5, 13}) {
+      for (Index length : {rows * factor, rows * factor - factor / 2, rows * factor + 3}) {
+        if (length < 0) continue;
+        MatrixXd y(rows, 1);
+        for (Index k = 0; k < rows; ++k) y(k, 0) = static_cast<double>(k);
+        const MatrixXd up = upsample_nearest(y, factor, length);
+        REQUIRE(nearest_row_begin(0, factor, rows, length) == 0);
+        REQUIRE(nearest_row_begin(rows, factor, rows, length) == length);
+        for (Index k = 0; k < rows; ++k) {
+          const Index a = nearest_row_begin(k, factor, rows, length), b = nearest_row_begin(k + 1, factor, rows, length);
+          REQUIRE(a <= b);
+          for (Index t = a; t < b; ++t) REQUIRE(up(t, 0) == static_cast<double>(k));
+        }
+      }
+    }
+  }
+}

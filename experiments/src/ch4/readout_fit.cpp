@@ -36,11 +36,12 @@ engine::Readout solve_readout_from(const engine::Esn& esn, const kernels::GramAc
 
 MatrixXd outputs_at_original_rate(const engine::Esn& esn, const engine::Readout& readout, const StateSeries& s) {
   (void)esn;
-  return kernels::upsample_hold(readout.predict_rows(s.z), s.dt, s.length);
+  return kernels::upsample_nearest(readout.predict_rows(s.z), s.dt, s.length);
 }
 
 RowRange original_rows(const StateSeries& s, Index rb, Index re) {
-  return {std::min(rb * s.dt, s.length), std::min(re * s.dt, s.length)};
+  const Index rows = s.z.rows();
+  return {kernels::nearest_row_begin(rb, s.dt, rows, s.length), kernels::nearest_row_begin(re, s.dt, rows, s.length)};
 }
 
 namespace {

@@ -3,7 +3,8 @@
 // it: the reservoir runs once over the series (from x = 0), the rows of extended states z
 // (reservoir rate) are cut into k contiguous blocks, and a fold trains a ridge readout on the
 // other blocks and tests on its own. Outputs of a downsampled network are upsampled
-// (sample-and-hold) back to the original rate and scored there (thesis Sec. 4.3.2).
+// (each original row taking the nearest reservoir-rate row, kernels::upsample_nearest) back
+// to the original rate and scored there (thesis Sec. 4.3.2).
 //
 // Rows before spec.warmup (reservoir rate) are used neither for training nor for scoring.
 #include <vector>

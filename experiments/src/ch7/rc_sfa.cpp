@@ -7,6 +7,7 @@
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
+#include "rcnav/kernels/resample.hpp"
 
 namespace rcnav::experiments::ch7 {
 namespace {
@@ -52,11 +53,13 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
   const kernels::FastIcaModel ica = kernels::fit_fastica(y_sfa.middleRows(warm, n_train - warm), ica_options);
   const MatrixXd y_ica = ica.transform(y_sfa);
 
-  // Step 5 of Sec. 9.2: outputs held back to the original rate; the decoder is built from the
-  // original-rate training rows. Test rows decode to the same cell within each held block, so
-  // they are decoded once per reservoir-rate sample and held too (the same numbers, d_t times
-  // fewer decodes).
-  const Index first = std::min(T, warm * dt), split = std::min(T, n_train * dt);
+  // Step 5 of Sec. 9.2: outputs brought back to the original rate (each row the nearest
+  // reservoir-rate sample, engine::upsample); the decoder is built from the original-rate
+  // rows of the training samples. Test rows decode to the same cell within each sample's
+  // block of rows, so they are decoded once per reservoir-rate sample and spread the same way
+  // (the same numbers, d_t times fewer decodes).
+  const Index first = kernels::nearest_row_begin(warm, static_cast<int>(dt), ns, T);
+  const Index split = kernels::nearest_row_begin(n_train, static_cast<int>(dt), ns, T);
   const MatrixXd ica_up = engine::upsample(spec, y_ica, T), sfa_up = engine::upsample(spec, y_sfa, T);
   const engine::PlaceCellDecoder ica_dec(ica_up.middleRows(first, split - first),
                                          positions.middleRows(first, split - first), s.grid);
@@ -66,7 +69,8 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
   auto decode_held = [&](const engine::PlaceCellDecoder& dec, const MatrixXd& y) {
     const MatrixXd coarse = dec.decode(y.middleRows(n_train, ns - n_train));
     MatrixXd held(test_rows, 2);
-    for (Index t = 0; t < test_rows; ++t) held.row(t) = coarse.row(std::min((split + t) / dt - n_train, coarse.rows() - 1));
+    for (Index t = 0; t < test_rows; ++t)
+      held.row(t) = coarse.row(std::min((split + t + dt / 2) / dt - n_train, coarse.rows() - 1));
     return held;
   };
   const MatrixXd truth = positions.bottomRows(test_rows);

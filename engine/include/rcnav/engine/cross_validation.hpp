@@ -42,7 +42,7 @@ struct Scores {
 struct CrossValidationOptions {
   int folds = 8;
   TaskKind task = TaskKind::Classification;
-  // With d_t > 1: upsample the outputs (sample-and-hold) and score against the evaluation
+  // With d_t > 1: upsample the outputs (nearest reservoir row) and score against the evaluation
   // targets at the original rate (thesis Section 4.3.2); false = score at the reservoir rate
   // against downsampled evaluation targets.
   bool score_at_original_rate = true;

@@ -17,7 +17,8 @@
 //
 // Downsampling: with spec.downsample = d_t > 1, every sequence given at the original rate is
 // first brought to the reservoir rate (resample(x, 1, d_t) or decimation). Outputs are at the
-// reservoir rate; upsample() brings them back by sample-and-hold.
+// reservoir rate; upsample() brings them back, each original row taking the nearest
+// reservoir-rate row (reservoir row k stands at original time k * d_t in both modes).
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -98,7 +99,8 @@ class Esn {
 
 // x (T x n) at the original rate -> ceil(T / d_t) rows at the reservoir rate, per the spec.
 MatrixXd downsample(const ReservoirSpec& spec, const Eigen::Ref<const MatrixXd>& x);
-// y at the reservoir rate -> `length` rows at the original rate (sample-and-hold).
+// y at the reservoir rate -> `length` rows at the original rate: row t takes reservoir row
+// round(t / d_t) (kernels::upsample_nearest; a plain hold would lag by (d_t - 1) / 2 rows).
 MatrixXd upsample(const ReservoirSpec& spec, const Eigen::Ref<const MatrixXd>& y, Index length);
 
 // --- harvesting ---
@@ -187,7 +189,7 @@ struct RunOptions {
   std::span<const MatrixXd> forced_values = {};
   Index steps = -1;             // run length without inputs (n_i = 0); else from the inputs
   bool inputs_downsampled = false;  // inputs and forced values already at the reservoir rate
-  bool upsample = false;        // bring outputs back to the original rate (sample-and-hold)
+  bool upsample = false;        // bring outputs back to the original rate (nearest reservoir row)
 };
 
 // Free run of a trained model over each sequence (outputs fed back, one step at a time, all
