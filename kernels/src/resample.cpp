@@ -180,30 +180,29 @@ MatrixXd decimate(const Eigen::Ref<const MatrixXd>& x, int n, Index offset) {
   return y;
 }
 
-MatrixXd upsample_hold(const Eigen::Ref<const MatrixXd>& y, int factor, Index length) {
-  if (factor < 1)
-    throw InvalidArgument("upsample_hold: factor = " + std::to_string(factor) + " must be >= 1");
-  if (length < 0)
-    throw InvalidArgument("upsample_hold: length = " + std::to_string(length) + " must be >= 0");
+namespace {
+
+// Row t of the result is y's row index(t), clamped to the last row (padding).
+template <class RowOf>
+MatrixXd upsample_rows(const char* name, const Eigen::Ref<const MatrixXd>& y, int factor, Index length, RowOf index) {
+  if (factor < 1) throw InvalidArgument(std::string(name) + ": factor = " + std::to_string(factor) + " must be >= 1");
+  if (length < 0) throw InvalidArgument(std::string(name) + ": length = " + std::to_string(length) + " must be >= 0");
   if (y.rows() == 0 && length > 0)
-    throw InvalidArgument("upsample_hold: y has no rows to hold for length = " +
-                          std::to_string(length));
+    throw InvalidArgument(std::string(name) + ": y has no rows to hold for length = " + std::to_string(length));
   MatrixXd out(length, y.cols());
-  for (Index t = 0; t < length; ++t) out.row(t) = y.row(std::min(t / factor, y.rows() - 1));
+  for (Index t = 0; t < length; ++t) out.row(t) = y.row(std::min(index(t), y.rows() - 1));
   return out;
 }
 
+}  // namespace
+
+MatrixXd upsample_hold(const Eigen::Ref<const MatrixXd>& y, int factor, Index length) {
+  return upsample_rows("upsample_hold", y, factor, length, [&](Index t) { return t / factor; });
+}
+
 MatrixXd upsample_nearest(const Eigen::Ref<const MatrixXd>& y, int factor, Index length) {
-  if (factor < 1)
-    throw InvalidArgument("upsample_nearest: factor = " + std::to_string(factor) + " must be >= 1");
-  if (length < 0)
-    throw InvalidArgument("upsample_nearest: length = " + std::to_string(length) + " must be >= 0");
-  if (y.rows() == 0 && length > 0)
-    throw InvalidArgument("upsample_nearest: y has no rows to hold for length = " + std::to_string(length));
-  MatrixXd out(length, y.cols());
   const Index half = factor / 2;
-  for (Index t = 0; t < length; ++t) out.row(t) = y.row(std::min((t + half) / factor, y.rows() - 1));
-  return out;
+  return upsample_rows("upsample_nearest", y, factor, length, [&](Index t) { return (t + half) / factor; });
 }
 
 Index nearest_row_begin(Index k, int factor, Index rows, Index length) {

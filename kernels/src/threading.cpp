@@ -40,7 +40,13 @@ int thread_count() noexcept {
 
 int kernel_threads() noexcept { return t_serial_depth > 0 ? 1 : thread_count(); }
 
-SerialKernelScope::SerialKernelScope() noexcept : previous_(t_serial_depth) { ++t_serial_depth; }
-SerialKernelScope::~SerialKernelScope() { t_serial_depth = previous_; }
+SerialKernelScope::SerialKernelScope() noexcept : previous_(t_serial_depth), previous_omp_(omp_get_max_threads()) {
+  ++t_serial_depth;
+  omp_set_num_threads(1);  // per-thread ICV: Eigen's products ask omp_get_max_threads()
+}
+SerialKernelScope::~SerialKernelScope() {
+  t_serial_depth = previous_;
+  omp_set_num_threads(previous_omp_);
+}
 
 }  // namespace rcnav

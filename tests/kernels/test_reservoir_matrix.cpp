@@ -6,6 +6,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include <cmath>
 #include <vector>
@@ -157,6 +158,36 @@ TEST_CASE("products do not depend on the thread count", "[reservoir_matrix][thre
       CHECK(Y1 == Y3);
     }
   rcnav::set_thread_count(0);
+}
+
+TEST_CASE("a serial kernel scope gives OpenMP teams of one on its thread, nested or not, and restores them",
+          "[threads]") {
+  // Library code that asks OpenMP itself (Eigen's matrix products) must not start a team of
+  // its own inside a TBB task either.
+  const int before = rcnav::thread_count();
+  rcnav::set_thread_count(2);
+  REQUIRE(omp_get_max_threads() == 2);
+  {
+    rcnav::SerialKernelScope serial;
+    REQUIRE(rcnav::kernel_threads() == 1);
+    REQUIRE(omp_get_max_threads() == 1);
+    int team = 0;
+#pragma omp parallel
+    {
+#pragma omp single
+      team = omp_get_num_threads();
+    }
+    REQUIRE(team == 1);
+    {
+      rcnav::SerialKernelScope nested;
+      REQUIRE(omp_get_max_threads() == 1);
+    }
+    REQUIRE(omp_get_max_threads() == 1);
+    REQUIRE(rcnav::kernel_threads() == 1);
+  }
+  REQUIRE(omp_get_max_threads() == 2);
+  REQUIRE(rcnav::kernel_threads() == 2);
+  rcnav::set_thread_count(before);
 }
 
 TEST_CASE("Auto storage follows the crossover density", "[reservoir_matrix]") {
