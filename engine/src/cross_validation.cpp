@@ -160,7 +160,9 @@ CrossValidationResult cross_validate(const Esn& esn, const MatrixXd& inputs,
   const Index score_rows = E.rows();
   // Reservoir rows [a, b) stand for the original rows upsample() gives them.
   const Index rows_rr = Z_eval.rows();
-  auto boundary = [&](Index k) { return original ? kernels::nearest_row_begin(k, static_cast<int>(d), rows_rr, score_rows) : std::min(k, score_rows); };
+  auto boundary = [&](Index k) {
+    return original ? kernels::nearest_row_begin(k, static_cast<int>(d), rows_rr, score_rows) : std::min(k, score_rows);
+  };
   auto to_score_rows = [&](Block b) { return Block{boundary(b.begin), boundary(b.end)}; };
   const Index score_warmup = boundary(std::min<Index>(warmup, rows_rr));
 

@@ -311,7 +311,8 @@ TEST_CASE("nearest_row_begin delimits the original rows upsample_nearest gives e
         REQUIRE(nearest_row_begin(0, factor, rows, length) == 0);
         REQUIRE(nearest_row_begin(rows, factor, rows, length) == length);
         for (Index k = 0; k < rows; ++k) {
-          const Index a = nearest_row_begin(k, factor, rows, length), b = nearest_row_begin(k + 1, factor, rows, length);
+          const Index a = nearest_row_begin(k, factor, rows, length);
+          const Index b = nearest_row_begin(k + 1, factor, rows, length);
           REQUIRE(a <= b);
           for (Index t = a; t < b; ++t) REQUIRE(up(t, 0) == static_cast<double>(k));
         }

@@ -207,7 +207,8 @@ TEST_CASE("S6mov: eleven slowly moving obstacles", "[sims][worlds]") {
   REQUIRE(m.locations.size() == 64);
 }
 
-TEST_CASE("S7: four-fold symmetric layout, 29 locations, 27->26 looks like 22->24, no room a copy of another", "[sims][worlds]") {
+TEST_CASE("S7: four-fold symmetric layout, 29 locations, 27->26 looks like 22->24, no room a copy of another",
+          "[sims][worlds]") {
   auto g = world("S7");
   const MapSpec& m = g->spec();
   REQUIRE(m.locations.size() == 29);
