@@ -1,8 +1,10 @@
 // The experiment framework: configs and overrides, result files, sweeps (resume, shards, merge).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "rcnav/experiments/config.hpp"
@@ -106,6 +108,38 @@ TEST_CASE("the quick protocol applies the [quick] table", "[config]") {
 
 TEST_CASE("a malformed config names the file and line", "[config]") {
   REQUIRE_THROWS_WITH(Config::parse("a = 1\nb = = 2\n", "bad.toml"), Catch::StartsWith("bad.toml:2:"));
+}
+
+TEST_CASE("a row differs notably beyond the thesis's spread and the chance spread of rcnav's mean", "[result]") {
+  const auto row = [](double thesis, std::optional<double> thesis_std, double mean, double sd, int n,
+                      const char* unit) {
+    ResultRow r;
+    r.thesis = thesis;
+    r.thesis_std = thesis_std;
+    r.rcnav_mean = mean;
+    r.rcnav_std = sd;
+    r.n = n;
+    r.unit = unit;
+    return r;
+  };
+  // Thesis 0.025 +- 0.02 against 4.4 +- 6.4 over 30 reservoirs: 2 standard errors are 2.34,
+  // far below the difference, however much the single reservoirs vary.
+  REQUIRE(row(0.025, 0.02, 4.4, 6.4, 30, "NMSE").differs_notably());
+  // ... but not over 3 reservoirs (2 x 6.4 / sqrt(3) = 7.4 > 4.4).
+  REQUIRE_FALSE(row(0.025, 0.02, 4.4, 6.4, 3, "NMSE").differs_notably());
+  // Within 2 thesis std.
+  REQUIRE_FALSE(row(90.7, 0.1, 90.85, 0.05, 30, "%").differs_notably());
+  REQUIRE(row(90.7, 0.1, 91.0, 0.05, 30, "%").differs_notably());
+  // Percentages without a thesis spread: 5 points.
+  REQUIRE_FALSE(row(94.7, std::nullopt, 96.8, 0.4, 30, "%").differs_notably());
+  REQUIRE(row(95.6, std::nullopt, 71.8, 10.1, 2, "%").differs_notably());
+  // Neither given: 10 % of the thesis's value; one run has no standard error.
+  REQUIRE_FALSE(row(12.0, std::nullopt, 11.0, NAN, 1, "captures").differs_notably());
+  REQUIRE(row(2.0, std::nullopt, 1.0, NAN, 1, "locations").differs_notably());
+  // No thesis value: never.
+  ResultRow none;
+  none.rcnav_mean = 5;
+  REQUIRE_FALSE(none.differs_notably());
 }
 
 TEST_CASE("run_experiment writes results.json, table.csv and table.md", "[runner]") {

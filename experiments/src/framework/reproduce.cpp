@@ -33,7 +33,8 @@ std::string report_markdown(const std::vector<RunSummary>& runs, Protocol protoc
       runs.size(), total_seconds, thread_count());
   md += "Every rcnav number below is computed by this run. The thesis's values come from the experiment "
         "configs (experiments/configs/), printed beside ours with the difference. Rows marked "
-        "**differs** are outside the thesis's spread (or 5 points for percentages without one); the "
+        "**differs** are outside the thesis's spread (2 of its std, or 5 points for percentages without "
+        "one) and further from it than chance could move rcnav's mean (2 standard errors); the "
         "note says the likely reason. Worlds, teachers and robots are rcnav's own re-creations "
         "(the thesis shows its maps only as figures), see docs/sims.md.\n\n";
   md += "| experiment | wall time (s) | peak memory (MB) | rows | claims passed |\n|---|---|---|---|---|\n";

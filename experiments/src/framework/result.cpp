@@ -1,5 +1,8 @@
 #include "rcnav/experiments/result.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <fmt/format.h>
 
 namespace rcnav::experiments {
@@ -12,12 +15,12 @@ std::optional<double> ResultRow::diff() const {
 bool ResultRow::differs_notably() const {
   const auto d = diff();
   if (!d) return false;
-  double spread = 0;
-  if (thesis_std) spread = std::max(spread, 2.0 * *thesis_std);
-  if (std::isfinite(rcnav_std)) spread = std::max(spread, 2.0 * rcnav_std);
-  if (!thesis_std && unit == "%") spread = std::max(spread, 5.0);
-  if (spread == 0) spread = 0.1 * std::abs(*thesis);  // no spread known: 10 % of the value
-  return std::abs(*d) > spread;
+  // The thesis's spread, or what chance alone could move rcnav's mean by (2 standard errors
+  // of it), whichever is larger. Not 2 std of rcnav's runs: a wildly varying result (e.g.
+  // free-run pose NMSE 4.4 +- 6.4 over 30 reservoirs) would otherwise hide any difference.
+  const double thesis_spread = thesis_std ? 2.0 * *thesis_std : unit == "%" ? 5.0 : 0.1 * std::abs(*thesis);
+  const double chance = std::isfinite(rcnav_std) && n > 1 ? 2.0 * rcnav_std / std::sqrt(static_cast<double>(n)) : 0.0;
+  return std::abs(*d) > std::max(thesis_spread, chance);
 }
 
 namespace {

@@ -23,8 +23,9 @@ struct ResultRow {
   std::string note;                  // e.g. why it differs
 
   std::optional<double> diff() const;  // rcnav_mean - thesis
-  // True when |diff| exceeds the thesis's spread (2 std of either side), or 5 units of a
-  // percentage where the thesis gives none. False when there is no thesis value.
+  // True when |diff| exceeds both the thesis's spread (2 of its std; 5 units of a percentage
+  // where it gives none; 10 % of the value where neither is known) and twice the standard
+  // error of rcnav's mean (2 rcnav_std / sqrt(n)). False when there is no thesis value.
   bool differs_notably() const;
 };
 
