@@ -1,5 +1,6 @@
 // rcnav ica: FastICA (7.7)-(7.15) of a time series (e.g. the output of 'rcnav sfa'): centring,
 // PCA whitening, fixed-point iteration, units ordered by kurtosis (highest first).
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -51,26 +52,22 @@ void ica(const IcaArgs& a) {
   options.max_iterations = static_cast<int>(a.max_iter);
   options.seed = a.seed;
 
-  MatrixXd X;
-  {
-    const npy::Array y = load_array("--in", a.in);
-    if (y.shape.size() != 2 && y.shape.size() != 1)
-      throw ArgumentError("--in", a.in, "expected a (T, n) series, got shape " + shape_of(y));
-    X = npy::to_matrix(y, a.in);
-  }
+  const MatrixXd X = load_matrix_argument("--in", a.in);  // converted while read: one copy
   if (X.rows() < 2) throw ArgumentError("--in", a.in, fmt::format("has {} rows; FastICA needs at least 2", X.rows()));
   if (options.components > X.cols())
     throw ArgumentError("--components", std::to_string(a.components),
                         fmt::format("exceeds the {} columns of --in", X.cols()));
 
+  const auto fit_start = std::chrono::steady_clock::now();  // the fit alone, not file I/O
   const kernels::FastIcaModel model = kernels::fit_fastica(X, options);
+  const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
   save_array("--out", a.out, npy::from_matrix(model.transform(X)));
   if (!a.save_model.empty()) save_model(a.save_model, model);
   std::cout << fmt::format("ica: {} rows, {} inputs, {} components, fun {}, {} decorrelation, iterations: {}, "
-                           "converged: {}, kurtosis [{} .. {}]\n",
+                           "converged: {}, kurtosis [{} .. {}], fit {:.3f} s\n",
                            X.rows(), X.cols(), model.outputs(), a.fun, a.decorrelation, model.iterations(),
                            model.converged() ? "yes" : "no", number_text(model.kurtosis()(0)),
-                           number_text(model.kurtosis()(model.outputs() - 1)));
+                           number_text(model.kurtosis()(model.outputs() - 1)), fit_s);
   if (!model.converged())
     std::cerr << fmt::format("rcnav ica: warning: not converged to --tol {} within --max-iter {}\n",
                              number_text(a.tol), a.max_iter);

@@ -1,7 +1,8 @@
 // rcnav sfa: linear Slow Feature Analysis (7.1)-(7.6) of a time series: outputs ordered slowest
-// first, zero mean and unit variance on the input. The input is streamed to the covariance
-// sums in row blocks straight from the loaded file, so only the file and the outputs are held.
+// first, zero mean and unit variance on the input. The file is converted to column-major while
+// it is read (one copy of the input in memory), then streamed to the covariance sums.
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -22,8 +23,6 @@ struct SfaArgs {
   double cutoff = kernels::SfaOptions{}.relative_cutoff;
 };
 
-constexpr Index kBlockRows = 8192;
-
 // The model as .npy files in DIR: mean (n,), scale (n,), weights (n, K), delta (K,).
 void save_model(const std::string& dir, const kernels::SfaModel& model) {
   save_model_parts("--save-model", dir, {{"mean", vector_array(model.mean())},
@@ -37,38 +36,27 @@ void sfa(const SfaArgs& a) {
   if (a.out_dim < 1) throw ArgumentError("--out-dim", std::to_string(a.out_dim), "must be >= 1");
   if (!(a.cutoff >= 0.0 && a.cutoff < 1.0))
     throw ArgumentError("--cutoff", number_text(a.cutoff), "must be in [0, 1)");
-  const npy::Array x = load_array("--in", a.in);
-  if (x.shape.size() != 2 && x.shape.size() != 1)
-    throw ArgumentError("--in", a.in, "expected a (T, n) time series, got shape " + shape_of(x));
-  const auto T = static_cast<Index>(x.shape[0]);
-  const Index n = x.shape.size() == 2 ? static_cast<Index>(x.shape[1]) : 1;
+  const MatrixXd X = load_matrix_argument("--in", a.in);
+  const Index T = X.rows(), n = X.cols();
   if (T < 2) throw ArgumentError("--in", a.in, fmt::format("has {} rows; SFA needs at least 2 time steps", T));
   if (n < 1) throw ArgumentError("--in", a.in, "has no columns");
   if (a.out_dim > n)
     throw ArgumentError("--out-dim", std::to_string(a.out_dim), fmt::format("exceeds the {} columns of --in", n));
 
-  const Eigen::Map<const RowMajorMatrixX<double>> X(x.data.data(), T, n);
-  kernels::SfaAccumulator acc(n);
-  for (Index r = 0; r < T; r += kBlockRows) acc.add(X.middleRows(r, std::min(kBlockRows, T - r)));
+  const auto fit_start = std::chrono::steady_clock::now();  // the fit alone, not file I/O
   kernels::SfaOptions options;
   options.out_dim = static_cast<Index>(a.out_dim);
   options.relative_cutoff = a.cutoff;
-  const kernels::SfaModel model = acc.fit(options);
+  const kernels::SfaModel model = kernels::fit_sfa(X, options);
+  const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
 
-  npy::Array y;
-  y.shape = {static_cast<std::size_t>(T), static_cast<std::size_t>(model.outputs())};
-  y.data.resize(y.shape[0] * y.shape[1]);
-  Eigen::Map<RowMajorMatrixX<double>> Y(y.data.data(), T, model.outputs());
-  for (Index r = 0; r < T; r += kBlockRows) {
-    const Index rows = std::min(kBlockRows, T - r);
-    Y.middleRows(r, rows) = model.transform(X.middleRows(r, rows));
-  }
+  const npy::Array y = npy::from_matrix(model.transform(X));
   save_array("--out", a.out, y);
   if (!a.save_model.empty()) save_model(a.save_model, model);
   std::cout << fmt::format("sfa: {} rows, {} inputs, {} outputs, {} degenerate input directions dropped, "
-                           "Delta [{} .. {}]\n",
+                           "Delta [{} .. {}], fit {:.3f} s\n",
                            T, n, model.outputs(), model.dropped_dimensions(), number_text(model.delta()(0)),
-                           number_text(model.delta()(model.outputs() - 1)));
+                           number_text(model.delta()(model.outputs() - 1)), fit_s);
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 #include "common.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <system_error>
+
+#include <fmt/format.h>
 
 #include "rcnav/kernels/atomic_file.hpp"
 
@@ -44,6 +47,28 @@ npy::Array load_array(const std::string& argument, const std::string& path) {
     throw ArgumentError(argument, path, std::string(e.what()).substr(3));  // drop "#: "
   }
   return a;
+}
+
+MatrixXd load_matrix_argument(const std::string& argument, const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw ArgumentError(argument, path, "no such file");
+  MatrixXd m;
+  try {
+    m = npy::load_matrix(path);
+  } catch (const InvalidArgument& e) {
+    throw ArgumentError(argument, path, without_path(e.what(), path));
+  } catch (const IoError& e) {
+    throw ArgumentError(argument, path, without_path(e.what(), path));
+  }
+  if (!m.allFinite()) {
+    for (Index r = 0; r < m.rows(); ++r)  // the first in C order, as load_array names it
+      for (Index c = 0; c < m.cols(); ++c)
+        if (!std::isfinite(m(r, c)))
+          throw ArgumentError(argument, path,
+                              fmt::format("non-finite value {} at index [{}, {}] of a {} x {} matrix", m(r, c), r, c,
+                                          m.rows(), m.cols()));
+  }
+  return m;
 }
 
 std::string shape_of(const npy::Array& a) { return npy::shape_string(a.shape); }

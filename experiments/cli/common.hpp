@@ -54,6 +54,10 @@ Command add_demo(CLI::App& root);
 // ArgumentError naming `argument` and `path`.
 npy::Array load_array(const std::string& argument, const std::string& path);
 
+// The same for a 1-D or 2-D array loaded straight into a column-major matrix (converted while
+// it is read, so a large C-order file is never held twice). 3-D -> ArgumentError.
+MatrixXd load_matrix_argument(const std::string& argument, const std::string& path);
+
 // Shape as numpy prints it, e.g. "(2, 3)".
 std::string shape_of(const npy::Array& a);
 

@@ -525,20 +525,52 @@ MatrixXd load_matrix(const std::filesystem::path& path) {
   return m;
 }
 
-MatrixXd to_matrix(const Array& array, const std::string& name) {
+void copy_rows(const Array& array, Index first, Index count, MatrixXd& out, const std::string& name) {
   if (array.shape.size() > 2)
     fail(name, "expected a 1-D or 2-D array, got shape " + shape_string(array.shape));
   const Index rows = array.shape.empty() ? 1 : static_cast<Index>(array.shape[0]);
   const Index cols = array.shape.size() == 2 ? static_cast<Index>(array.shape[1]) : 1;
-  // C order is row-major: map it as such and let Eigen copy into column-major.
-  return Eigen::Map<const RowMajorMatrixX<double>>(array.data.data(), rows, cols);
+  if (first < 0 || count < 0 || first + count > rows)
+    fail(name, "rows [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                   ") are outside its " + std::to_string(rows) + " rows");
+  out.resize(count, cols);
+  // C order is row-major. One Eigen assignment of a whole tall block walks each column with a
+  // stride of a full row (a TLB miss per element on wide arrays: 0.3 GB/s); strips of rows
+  // that fit in cache keep the transposing copy near memory speed.
+  const Index strip = rows_per_block(cols);
+  for (Index r = 0; r < count; r += strip) {
+    const Index n = std::min(strip, count - r);
+    out.middleRows(r, n) =
+        Eigen::Map<const RowMajorMatrixX<double>>(array.data.data() + (first + r) * cols, n, cols);
+  }
+}
+
+MatrixXd to_matrix(const Array& array, const std::string& name) {
+  MatrixXd m;
+  copy_rows(array, 0, array.shape.empty() ? 1 : static_cast<Index>(array.shape[0]), m, name);
+  return m;
+}
+
+void write_rows(const Eigen::Ref<const MatrixXd>& m, Array& array, Index first) {
+  const Index rows = array.shape.empty() ? 1 : static_cast<Index>(array.shape[0]);
+  const Index cols = array.shape.size() == 2 ? static_cast<Index>(array.shape[1]) : 1;
+  if (array.shape.size() > 2 || m.cols() != cols || first < 0 || first + m.rows() > rows ||
+      array.data.size() != static_cast<std::size_t>(rows * cols))
+    throw InvalidArgument("npy::write_rows: a " + std::to_string(m.rows()) + " x " + std::to_string(m.cols()) +
+                          " block at row " + std::to_string(first) + " does not fit an array of shape " +
+                          shape_string(array.shape));
+  const Index strip = rows_per_block(cols);  // as copy_rows: cache-sized strips
+  for (Index r = 0; r < m.rows(); r += strip) {
+    const Index n = std::min(strip, m.rows() - r);
+    Eigen::Map<RowMajorMatrixX<double>>(array.data.data() + (first + r) * cols, n, cols) = m.middleRows(r, n);
+  }
 }
 
 Array from_matrix(const Eigen::Ref<const MatrixXd>& m) {
   Array a;
   a.shape = {static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())};
   a.data.resize(static_cast<std::size_t>(m.size()));
-  Eigen::Map<RowMajorMatrixX<double>>(a.data.data(), m.rows(), m.cols()) = m;
+  write_rows(m, a, 0);
   return a;
 }
 

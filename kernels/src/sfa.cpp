@@ -95,7 +95,7 @@ void SfaAccumulator::fold(Sums& sums, const MatrixXd& chunk, Index rows, MatrixX
   // Differences: the first row against the last row of the previous chunk (if any).
   const Index first = sums.has_last ? 0 : 1;
   const Index d_rows = rows - first;
-  diff.resize(kSfaChunkRows, n);
+  if (diff.rows() < rows || diff.cols() != n) diff.resize(rows, n);  // short series: small buffers
   {
     detail::EigenSerialScope serial;
     if (sums.has_last) diff.row(0) = S.row(0) - sums.last.transpose();
@@ -111,26 +111,31 @@ void SfaAccumulator::fold(Sums& sums, const MatrixXd& chunk, Index rows, MatrixX
   sums.has_last = true;
 }
 
-void SfaAccumulator::add(const Eigen::Ref<const MatrixXd>& block) {
+template <class Block>
+void SfaAccumulator::append(const Block& block) {
   if (block.cols() != features_)
     throw InvalidArgument(detail::message("SfaAccumulator::add: block has ", block.cols(),
                                           " columns, expected features = ", features_));
   if (block.rows() == 0) return;
   if (!block.allFinite()) {
-    for (Index c = 0; c < block.cols(); ++c)
-      for (Index r = 0; r < block.rows(); ++r)
+    for (Index r = 0; r < block.rows(); ++r)
+      for (Index c = 0; c < block.cols(); ++c)
         if (!std::isfinite(block(r, c)))
           throw InvalidArgument(detail::message("SfaAccumulator::add: row ", samples_ + r,
                                                 ", column ", c, " = ", block(r, c),
                                                 " is not finite"));
   }
-  if (samples_ == 0) {
-    shift_ = block.row(0).transpose();
-    pending_.resize(kSfaChunkRows, features_);
-  }
+  if (samples_ == 0) shift_ = block.row(0).transpose();
+  // The chunk buffer grows to kSfaChunkRows only when that many rows come: fresh pages cost a
+  // fault each, and two full-size buffers (40 MB at n = 317) were most of a 3,000-row fit.
+  if (const Index need = std::min(kSfaChunkRows, pending_rows_ + block.rows()); pending_.rows() < need)
+    pending_.conservativeResize(need, features_);
+  // Copied in strips of rows that fit in cache: a row-major block read column by column over
+  // thousands of rows misses the TLB on every element (3 s of 5 on 172,800 x 608).
+  const Index strip = std::max<Index>(1, (Index{1} << 15) / features_);
   Index r = 0;
   while (r < block.rows()) {
-    const Index take = std::min(block.rows() - r, kSfaChunkRows - pending_rows_);
+    const Index take = std::min({block.rows() - r, kSfaChunkRows - pending_rows_, strip});
     pending_.middleRows(pending_rows_, take) =
         block.middleRows(r, take).rowwise() - shift_.transpose();
     pending_rows_ += take;
@@ -141,6 +146,12 @@ void SfaAccumulator::add(const Eigen::Ref<const MatrixXd>& block) {
     }
   }
   samples_ += block.rows();
+}
+
+void SfaAccumulator::add(const Eigen::Ref<const MatrixXd>& block) { append(block); }
+
+void SfaAccumulator::add_row_major(const Eigen::Ref<const RowMajorMatrixX<double>>& block) {
+  append(block);
 }
 
 SfaModel SfaAccumulator::fit(const SfaOptions& options) const {

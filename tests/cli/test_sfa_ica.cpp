@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include "cli_support.hpp"
 #include "rcnav/kernels/fastica.hpp"
@@ -94,6 +95,10 @@ TEST_CASE("sfa and ica reject bad arguments with one line and exit code 2", "[cl
   TempDir dir;
   save(dir / "X.npy", series(100));
   save(dir / "one.npy", series(1));
+  MatrixXd nan = series(100);
+  nan(41, 3) = std::numeric_limits<double>::quiet_NaN();
+  nan(60, 0) = std::numeric_limits<double>::infinity();
+  save(dir / "nan.npy", nan);
   const std::string in = " --in " + (dir / "X.npy");
   const std::string out = " --out " + (dir / "Y.npy");
   struct Case {
@@ -107,6 +112,8 @@ TEST_CASE("sfa and ica reject bad arguments with one line and exit code 2", "[cl
       {"sfa --in " + (dir / "one.npy") + " --out-dim 2" + out, "at least 2"},
       {"sfa" + in + " --out-dim 2 --cutoff 2" + out, "--cutoff"},
       {"sfa" + in + " --out-dim 2 --out " + (dir / "nofolder/Y.npy"), "does not exist"},
+      {"sfa --in " + (dir / "nan.npy") + " --out-dim 2" + out, "index [41, 3]"},  // the first bad entry
+      {"ica --in " + (dir / "nan.npy") + " --components 2" + out, "nan.npy: non-finite value"},
       {"ica" + in + " --components 2 --fun tanh" + out, "--fun tanh"},
       {"ica" + in + " --components 9" + out, "--components 9"},
       {"ica" + in + " --components 2 --decorrelation x" + out, "--decorrelation x"},

@@ -195,6 +195,35 @@ TEST_CASE("round trips keep shapes and values exactly", "[npy]") {
   }
 }
 
+TEST_CASE("row blocks convert between C order and column-major element by element", "[npy]") {
+  // Wide enough that the conversion works in several cache-sized strips (2^17 values each).
+  const std::size_t rows = 1000, cols = 300;
+  Array a{{rows, cols}, std::vector<double>(rows * cols)};
+  for (std::size_t k = 0; k < a.data.size(); ++k) a.data[k] = static_cast<double>(k);  // value = C index
+  rcnav::MatrixXd block;
+  rcnav::npy::copy_rows(a, 437, 500, block, "x");
+  REQUIRE(block.rows() == 500);
+  REQUIRE(block.cols() == 300);
+  bool exact = true;
+  for (rcnav::Index r = 0; r < 500; ++r)
+    for (rcnav::Index c = 0; c < 300; ++c) exact = exact && block(r, c) == static_cast<double>((437 + r) * 300 + c);
+  CHECK(exact);
+  CHECK(rcnav::npy::to_matrix(a, "x").middleRows(437, 500) == block);
+
+  Array out{{rows, cols}, std::vector<double>(rows * cols, -1.0)};
+  rcnav::npy::write_rows(block, out, 437);
+  CHECK(out.data[437 * 300] == a.data[437 * 300]);
+  CHECK(out.data[936 * 300 + 299] == a.data[936 * 300 + 299]);
+  CHECK(out.data[436 * 300 + 299] == -1.0);  // rows outside the block untouched
+  CHECK(out.data[937 * 300] == -1.0);
+  CHECK(rcnav::npy::from_matrix(rcnav::npy::to_matrix(a, "x")).data == a.data);
+
+  CHECK_THROWS_WITH(rcnav::npy::copy_rows(a, 900, 200, block, "--in"),
+                    Catch::Contains("--in") && Catch::Contains("rows [900, 1100)") && Catch::Contains("1000 rows"));
+  CHECK_THROWS_AS(rcnav::npy::write_rows(block, out, 600), InvalidArgument);          // runs past the end
+  CHECK_THROWS_AS(rcnav::npy::write_rows(block.leftCols(299), out, 0), InvalidArgument);  // wrong width
+}
+
 TEST_CASE("Fortran-order files are reordered to C order", "[npy]") {
   // np.asfortranarray([[1, 2, 3], [4, 5, 6]]) stores column by column: 1 4 2 5 3 6.
   const std::string f2 = npy_bytes("{'descr': '<f8', 'fortran_order': True, 'shape': (2, 3), }",

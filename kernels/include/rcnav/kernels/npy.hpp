@@ -46,6 +46,13 @@ std::string encode(const Array& array, StoredType type = StoredType::Float64);
 // to_matrix: 1-D -> n x 1, 0-D -> 1 x 1, 2-D as is; 3-D or more -> InvalidArgument naming `name`.
 MatrixXd to_matrix(const Array& array, const std::string& name);
 Array from_matrix(const Eigen::Ref<const MatrixXd>& m);
+// Rows [first, first + count) of a 1-D or 2-D array into `out` (resized to count x cols), for
+// streaming a large C-order array through column-major kernels one block at a time. Rows
+// outside the array -> InvalidArgument naming `name`.
+void copy_rows(const Array& array, Index first, Index count, MatrixXd& out, const std::string& name);
+// Writes m into rows [first, first + m.rows()) of a 1-D or 2-D array whose shape and data are
+// already sized; a block that does not fit -> InvalidArgument.
+void write_rows(const Eigen::Ref<const MatrixXd>& m, Array& array, Index first);
 
 // "(2, 3)", "(5,)" or "()": a shape written as numpy prints it, for messages.
 std::string shape_string(const std::vector<std::size_t>& shape);
