@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs rcnav's build dependencies from Debian 12 packages. Idempotent: installs only
 # what is missing. Run as root (or with sudo available).
+#   bash scripts/setup.sh            build dependencies
+#   bash scripts/setup.sh --compare  also MDP, scikit-learn, NumPy and SciPy, for the
+#                                    side-by-side check bench/compare/compare_mdp.py
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
@@ -8,6 +11,11 @@ packages=(
   libbenchmark-dev catch2 libtomlplusplus-dev libcli11-dev libfmt-dev
   libspectra-dev nlohmann-json3-dev
 )
+case "${1:-}" in
+  "") ;;
+  --compare) packages+=(python3 python3-numpy python3-scipy python3-mdp python3-sklearn) ;;
+  *) echo "setup: unknown option '$1' (use --compare or nothing)" >&2; exit 2 ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
