@@ -201,8 +201,7 @@ MatrixXd upsample_hold(const Eigen::Ref<const MatrixXd>& y, int factor, Index le
 }
 
 MatrixXd upsample_nearest(const Eigen::Ref<const MatrixXd>& y, int factor, Index length) {
-  const Index half = factor / 2;
-  return upsample_rows("upsample_nearest", y, factor, length, [&](Index t) { return (t + half) / factor; });
+  return upsample_rows("upsample_nearest", y, factor, length, [&](Index t) { return nearest_row(t, factor); });
 }
 
 Index nearest_row_begin(Index k, int factor, Index rows, Index length) {

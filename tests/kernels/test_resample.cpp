@@ -299,6 +299,16 @@ TEST_CASE("upsample_nearest gives each original row the nearest reservoir row", 
   REQUIRE_THROWS_AS(upsample_nearest(MatrixXd(0, 1), 2, 3), InvalidArgument);
 }
 
+TEST_CASE("nearest_row rounds t / factor, ties to the later row", "[upsample]") {
+  REQUIRE(nearest_row(0, 50) == 0);
+  REQUIRE(nearest_row(24, 50) == 0);
+  REQUIRE(nearest_row(25, 50) == 1);  // the tie
+  REQUIRE(nearest_row(74, 50) == 1);
+  REQUIRE(nearest_row(75, 50) == 2);
+  REQUIRE(nearest_row(1, 2) == 1);
+  REQUIRE(nearest_row(7, 1) == 7);
+}
+
 TEST_CASE("nearest_row_begin delimits the original rows upsample_nearest gives each reservoir row",
           "[upsample]") {
   for (int factor : {1, 2, 3, 4, 7, 50}) {
@@ -314,7 +324,10 @@ TEST_CASE("nearest_row_begin delimits the original rows upsample_nearest gives e
           const Index a = nearest_row_begin(k, factor, rows, length);
           const Index b = nearest_row_begin(k + 1, factor, rows, length);
           REQUIRE(a <= b);
-          for (Index t = a; t < b; ++t) REQUIRE(up(t, 0) == static_cast<double>(k));
+          for (Index t = a; t < b; ++t) {
+            REQUIRE(up(t, 0) == static_cast<double>(k));
+            REQUIRE(std::min(nearest_row(t, factor), rows - 1) == k);
+          }
         }
       }
     }

@@ -2,6 +2,8 @@
 // A small SINAR test world shared by the experiment tests: a 300 x 200 d.u. ring corridor around
 // a central block with 8 locations, 2 events and 2 targets, so the tests do not depend on the
 // thesis maps.
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -65,12 +67,19 @@ duration = 40
 )";
 
 // Writes the ring world into a temporary folder of its own (`tag` keeps parallel test
-// executables apart) and returns the file's path.
+// executables apart) and returns the file's path. ctest runs the test cases of one executable
+// as parallel processes, so the file is written under a per-process name and renamed into
+// place: a reader sees the whole file, never one truncated by another writer.
 inline std::filesystem::path ring_world_file(const std::string& tag) {
   const auto dir = std::filesystem::temp_directory_path() / ("rcnav_test_" + tag);
   std::filesystem::create_directories(dir);
   const auto p = dir / "ring.toml";
-  std::ofstream(p) << kRingWorld;
+  const auto tmp = dir / ("ring.toml." + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp);
+    out << kRingWorld;
+  }
+  std::filesystem::rename(tmp, p);
   return p;
 }
 

@@ -70,7 +70,8 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
     const MatrixXd coarse = dec.decode(y.middleRows(n_train, ns - n_train));
     MatrixXd held(test_rows, 2);
     for (Index t = 0; t < test_rows; ++t)
-      held.row(t) = coarse.row(std::min((split + t + dt / 2) / dt - n_train, coarse.rows() - 1));
+      held.row(t) =
+          coarse.row(std::min(kernels::nearest_row(split + t, static_cast<int>(dt)) - n_train, coarse.rows() - 1));
     return held;
   };
   const MatrixXd truth = positions.bottomRows(test_rows);

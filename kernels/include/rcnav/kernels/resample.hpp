@@ -26,6 +26,10 @@ MatrixXd upsample_hold(const Eigen::Ref<const MatrixXd>& y, int factor, Index le
 // inverse; upsample_hold would lag by (factor - 1) / 2 rows on average.
 MatrixXd upsample_nearest(const Eigen::Ref<const MatrixXd>& y, int factor, Index length);
 
+// Reservoir row that upsample_nearest gives original row t: round(t / factor), ties to the
+// later row (t >= 0, factor >= 1; the caller clips to the rows it has).
+constexpr Index nearest_row(Index t, int factor) { return (t + factor / 2) / factor; }
+
 // First original row that upsample_nearest gives reservoir row k, for k in [0, rows] of a
 // `rows`-row series upsampled to `length` rows: 0 for k = 0, `length` for k = rows, otherwise
 // k * factor - factor / 2 clipped to [0, length]. Reservoir rows [a, b) stand for original
