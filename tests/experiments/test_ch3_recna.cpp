@@ -43,8 +43,9 @@ TEST_CASE("ch3.recna runs end to end on a tiny configuration", "[ch3][recna]") {
   const fs::path dir = fs::temp_directory_path() / "rcnav_test_ch3_recna";
   const auto r = run_tiny(dir);
 
-  // Table 3.3: five rows per size, three generalisation rows per size, four baseline rows.
-  REQUIRE(r.rows.size() == 2 * 5 + 2 * 3 + 4);
+  // Table 3.3: five rows per size, three generalisation rows per size, four baseline rows, two
+  // teacher-reference rows (one world: the tiny run "generalises" to S1 itself).
+  REQUIRE(r.rows.size() == 2 * 5 + 2 * 3 + 4 + 2);
   for (int n : {12, 24}) {
     const auto* nmse = find_row(r, "training NMSE (n_r=" + std::to_string(n) + ")");
     REQUIRE(nmse != nullptr);
@@ -65,6 +66,12 @@ TEST_CASE("ch3.recna runs end to end on a tiny configuration", "[ch3][recna]") {
   REQUIRE_FALSE(find_row(r, "training NMSE (n_r=12)")->thesis.has_value());
   REQUIRE(find_row(r, "memoryless baseline: collisions") != nullptr);
   REQUIRE(find_row(r, "S1 correct behaviour (n_r=24)") != nullptr);
+  const auto* teachers = find_row(r, "teachers (reference): S1 correct behaviour");  // same criterion
+  REQUIRE(teachers != nullptr);
+  REQUIRE(teachers->n == 2);
+  REQUIRE(teachers->rcnav_mean >= 0.0);
+  REQUIRE(teachers->rcnav_mean <= 100.0);
+  REQUIRE(r.details["teacher_reference"]["S1"].size() == 2);
 
   // Claims: collisions, baseline, generalisation, sub-spaces, smoothness.
   REQUIRE(r.claims.size() >= 4);
@@ -87,7 +94,7 @@ TEST_CASE("ch3.recna gives the same numbers for the same seed", "[ch3][recna]") 
                                           "protocol.baseline=false", "world.generalisation=\"\""};
   const auto a = run_tiny(dir, small);
   const auto b = run_tiny(dir, small);
-  REQUIRE(a.rows.size() == 5);
+  REQUIRE(a.rows.size() == 5 + 2);  // Table 3.3 rows + teacher reference
   for (std::size_t i = 0; i < a.rows.size(); ++i) {
     if (a.rows[i].unit == "s") continue;  // wall time
     REQUIRE(a.rows[i].rcnav_mean == b.rows[i].rcnav_mean);

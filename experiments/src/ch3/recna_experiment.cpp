@@ -235,6 +235,24 @@ ExperimentResult RecnaExperiment::run(const RunContext& context) const {
     });
   }
 
+  // --- the teachers themselves under the same schedule, criterion and test seeds: what the
+  // criterion allows in each world (rcnav's worlds and criterion are not the thesis's) ---
+  std::vector<DriveOutcome> teacher_train(static_cast<std::size_t>(runs)), teacher_gen(gen_geo ? runs : 0);
+  tbb::parallel_for(0, runs, [&](int r) {
+    const SerialKernelScope serial;
+    const auto u = static_cast<std::uint64_t>(r);
+    teacher_train[static_cast<std::size_t>(r)] =
+        judge(teacher_drive(train_geo, s.robot, s.schedule, derive_seed(context.seed, {kTest, u, 0})), s);
+    if (gen_geo)
+      teacher_gen[static_cast<std::size_t>(r)] =
+          judge(teacher_drive(gen_geo, s.robot, s.schedule, derive_seed(context.seed, {kTest, u, 1})), s);
+  });
+  const auto correct_flags = [](const std::vector<DriveOutcome>& v) {
+    std::vector<bool> ok;
+    for (const auto& o : v) ok.push_back(o.correct);
+    return ok;
+  };
+
   // --- table rows ---
   ExperimentResult result;
   const std::string map_note = "rcnav's S1 map and EE/TS teachers are re-creations (the thesis's INASY controllers and map are not available)";
@@ -297,6 +315,20 @@ ExperimentResult RecnaExperiment::run(const RunContext& context) const {
     result.rows.push_back(row);
   }
 
+  // (A generalisation world named like the training world, as in tests, adds no second rows.)
+  const bool distinct_gen = s.gen_world != s.train_world;
+  for (const auto& [world, v] : {std::pair{s.train_world, &teacher_train}, std::pair{s.gen_world, &teacher_gen}}) {
+    if (v->empty() || (v == &teacher_gen && !distinct_gen)) continue;
+    std::vector<double> col;
+    for (const auto& o : *v) col.push_back(o.collisions);
+    result.rows.push_back(make_row(fmt::format("teachers (reference): {} collisions", world), "collisions", col,
+                                   std::nullopt));
+    auto row = make_row(fmt::format("teachers (reference): {} correct behaviour", world), "%", percent_of(correct_flags(*v)),
+                        std::nullopt);
+    row.note = "the EE/TS teachers switched by the selector, same schedule and criterion (not in the thesis)";
+    result.rows.push_back(row);
+  }
+
   // --- claims ---
   const auto mean = [](const std::vector<double>& v) { return mean_std(v).mean; };
   {
@@ -331,8 +363,10 @@ ExperimentResult RecnaExperiment::run(const RunContext& context) const {
     const double pct = mean(percent_of(per.back().gen_correct));
     result.claims.push_back({"the controller trained in " + s.train_world + " generalises to " + s.gen_world,
                              pct >= 50.0,
-                             fmt::format("n_r={}: {:.0f} % of runs correct after every switch in {} (pass: >= 50 %)",
-                                         s.sizes.back(), pct, s.gen_world)});
+                             fmt::format("n_r={}: {:.0f} % of runs correct after every switch in {} (pass: >= 50 %); "
+                                         "the teachers themselves: {:.0f} % in {}, {:.0f} % in {}",
+                                         s.sizes.back(), pct, s.gen_world, mean(percent_of(correct_flags(teacher_gen))),
+                                         s.gen_world, mean(percent_of(correct_flags(teacher_train))), s.train_world)});
   }
 
   // --- figures and the state analysis of the plotted reservoir ---
@@ -405,6 +439,15 @@ ExperimentResult RecnaExperiment::run(const RunContext& context) const {
                     {"periods", periods_json(b.periods)}});
     d["baseline"] = {{"train_nmse", base_nmse}, {"runs", jb}};
   }
+  auto jt = nlohmann::json::object();
+  for (const auto& [world, v] : {std::pair{s.train_world, &teacher_train}, std::pair{s.gen_world, &teacher_gen}}) {
+    auto arr = nlohmann::json::array();
+    for (const auto& o : *v)
+      arr.push_back({{"captures", o.captures}, {"collisions", o.collisions}, {"correct", o.correct},
+                     {"periods", periods_json(o.periods)}});
+    if (!v->empty() && !jt.contains(world)) jt[world] = arr;
+  }
+  d["teacher_reference"] = jt;
   d["reservoir_states"] = state_json;
   return result;
 }

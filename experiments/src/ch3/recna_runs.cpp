@@ -28,6 +28,24 @@ sims::Recording teacher_stage(std::shared_ptr<const sims::WorldGeometry> world, 
   return sims::run_rollout(sim, teacher, o, script);
 }
 
+sims::Recording teacher_drive(std::shared_ptr<const sims::WorldGeometry> world, const sims::sinar::RobotOptions& robot,
+                              const SwitchSchedule& schedule, std::uint64_t seed) {
+  sims::sinar::SinarSim sim(std::move(world), robot, seed);
+  sims::sinar::ReactiveController ee(sim.sensors(), sims::sinar::ee_teacher());
+  sims::sinar::ReactiveController ts(sim.sensors(), sims::sinar::ts_teacher());
+  ee.reset(derive_seed(seed, {2}));
+  ts.reset(derive_seed(seed, {3}));
+  // Both teachers see every observation (their filters stay warm); the selector picks whose
+  // action is taken.
+  sims::FunctionController both([&](const sims::Observation& obs) {
+    const sims::Action a_ee = ee.act(obs), a_ts = ts.act(obs);
+    return obs.behaviour > 0.5 ? a_ts : a_ee;
+  });
+  sims::RolloutOptions o;
+  o.steps = schedule.steps;
+  return sims::run_rollout(sim, both, o, switch_script(schedule));
+}
+
 sims::Recording test_drive(std::shared_ptr<const sims::WorldGeometry> world, const sims::sinar::RobotOptions& robot,
                            sims::Controller& controller, const SwitchSchedule& schedule, std::uint64_t seed) {
   sims::sinar::SinarSim sim(std::move(world), robot, seed);

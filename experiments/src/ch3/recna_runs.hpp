@@ -21,6 +21,11 @@ sims::Script switch_script(const SwitchSchedule& schedule);
 sims::Recording teacher_stage(std::shared_ptr<const sims::WorldGeometry> world, const sims::sinar::RobotOptions& robot,
                               int behaviour, std::int64_t steps, std::uint64_t seed);
 
+// The teachers as a switching controller, for reference: the EE or TS teacher acts as the
+// selector input says, under the same schedule as a network test (same seed = same world).
+sims::Recording teacher_drive(std::shared_ptr<const sims::WorldGeometry> world, const sims::sinar::RobotOptions& robot,
+                              const SwitchSchedule& schedule, std::uint64_t seed);
+
 // A closed-loop test: `controller` (already reset) drives from the map's start.
 sims::Recording test_drive(std::shared_ptr<const sims::WorldGeometry> world, const sims::sinar::RobotOptions& robot,
                            sims::Controller& controller, const SwitchSchedule& schedule, std::uint64_t seed);
