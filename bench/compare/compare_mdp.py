@@ -22,7 +22,11 @@ import subprocess
 import sys
 import time
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError:
+    sys.exit("compare_mdp: NumPy is missing: bash scripts/setup.sh --compare installs it with "
+             "MDP and scikit-learn for Debian's /usr/bin/python3")
 
 
 def reservoir_like(rows, features, seed):
@@ -92,9 +96,15 @@ def main():
     ap.add_argument("--skip-sklearn", action="store_true")
     ap.add_argument("--json")
     a = ap.parse_args()
-    import mdp
-    import sklearn
-    from sklearn.decomposition import FastICA
+    try:
+        import mdp
+        import sklearn
+        from sklearn.decomposition import FastICA
+    except ImportError as e:
+        sys.exit(f"compare_mdp: {e}: bash scripts/setup.sh --compare installs MDP and scikit-learn "
+                 "for Debian's /usr/bin/python3")
+    if not os.access(a.rcnav, os.X_OK):
+        sys.exit(f"compare_mdp: --rcnav {a.rcnav}: not an executable (build it first)")
     os.makedirs(a.work, exist_ok=True)
     res = {"rows": a.rows, "features": a.features, "out_dim": a.out_dim,
            "mdp": mdp.__version__, "sklearn": sklearn.__version__, "numpy": np.__version__}
