@@ -7,7 +7,9 @@
 #include <optional>
 #include <sstream>
 
+#include "ch4/ch4_common.hpp"
 #include "rcnav/experiments/config.hpp"
+#include "rcnav/experiments/progress.hpp"
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/reproduce.hpp"
 #include "rcnav/experiments/runner.hpp"
@@ -245,6 +247,28 @@ TEST_CASE("sweep results do not depend on the thread count", "[sweep]") {
   o.run.out_dir = fresh_dir("threads2");
   run_sweep(toy, o);
   REQUIRE(slurp(o.run.out_dir / "table.csv") == one);
+}
+
+TEST_CASE("progress counts stages of work without running past its total", "[progress]") {
+  rcnav::experiments::Progress p("test", 3, /*quiet=*/true);
+  p.advance(3);
+  REQUIRE(p.done() == 3);
+  REQUIRE(p.total() == 3);
+  p.add_stage(2);  // a second stage after the first finished
+  REQUIRE(p.total() == 5);
+  p.advance(2);
+  REQUIRE(p.done() == p.total());
+
+  // Two reservoir loops on one progress (as ch7.sfa.S6dyn and its static comparison run).
+  rcnav::experiments::Progress q("test", 0, /*quiet=*/true);
+  int calls = 0;
+  rcnav::experiments::ch4::for_each_reservoir(4, &q, [&](int) {});
+  REQUIRE(q.total() == 4);
+  rcnav::experiments::ch4::for_each_reservoir(4, &q, [&](int) {});
+  REQUIRE(q.done() == 8);
+  REQUIRE(q.total() == 8);
+  rcnav::experiments::ch4::for_each_reservoir(0, nullptr, [&](int) { ++calls; });
+  REQUIRE(calls == 0);
 }
 
 TEST_CASE("unknown experiment IDs fail with a suggestion", "[registry]") {

@@ -83,7 +83,7 @@ void note_if_notable(ResultRow& row, const std::string& why) {
 }
 
 void for_each_reservoir(int count, Progress* progress, const std::function<void(int)>& body) {
-  if (progress != nullptr) progress->set_total(count);
+  if (progress != nullptr) progress->add_stage(count);
   tbb::parallel_for(0, count, [&](int r) {
     SerialKernelScope serial;
     body(r);

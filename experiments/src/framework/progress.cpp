@@ -15,6 +15,8 @@ Progress::~Progress() { finish(); }
 
 void Progress::set_total(std::int64_t total) { total_.store(total); }
 
+void Progress::add_stage(std::int64_t units) { total_.store(done_.load() + units); }
+
 void Progress::advance(std::int64_t units) {
   done_.fetch_add(units);
   if (quiet_) return;

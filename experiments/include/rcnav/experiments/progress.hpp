@@ -16,7 +16,13 @@ class Progress {
   ~Progress();
   void advance(std::int64_t units = 1);
   void set_total(std::int64_t total);
+  // A further stage of `units` units: the total becomes what is done so far plus `units`
+  // (the first stage simply sets it), so an experiment that runs its reservoirs twice (e.g.
+  // ch7.sfa.S6dyn and its static comparison) never shows more done than announced.
+  void add_stage(std::int64_t units);
   void finish();
+  std::int64_t done() const noexcept { return done_.load(); }
+  std::int64_t total() const noexcept { return total_.load(); }
 
  private:
   void print(bool final);
