@@ -30,17 +30,27 @@ std::string without_path(std::string message, const std::string& path) {
 ArgumentError::ArgumentError(const std::string& argument, const std::string& value, const std::string& reason)
     : InvalidArgument(argument + (value.empty() ? "" : " " + value) + ": " + reason) {}
 
-npy::Array load_array(const std::string& argument, const std::string& path) {
+namespace {
+
+// Runs load(path) with every file failure (missing, unreadable, malformed) turned into an
+// ArgumentError naming the argument and the path.
+template <class Load>
+auto load_argument(const std::string& argument, const std::string& path, Load&& load) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw ArgumentError(argument, path, "no such file");
-  npy::Array a;
   try {
-    a = npy::load(path);
+    return load(path);
   } catch (const InvalidArgument& e) {
     throw ArgumentError(argument, path, without_path(e.what(), path));
   } catch (const IoError& e) {
     throw ArgumentError(argument, path, without_path(e.what(), path));
   }
+}
+
+}  // namespace
+
+npy::Array load_array(const std::string& argument, const std::string& path) {
+  npy::Array a = load_argument(argument, path, [](const std::string& p) { return npy::load(p); });
   try {
     npy::require_finite(a, "#");
   } catch (const InvalidArgument& e) {
@@ -50,16 +60,7 @@ npy::Array load_array(const std::string& argument, const std::string& path) {
 }
 
 MatrixXd load_matrix_argument(const std::string& argument, const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw ArgumentError(argument, path, "no such file");
-  MatrixXd m;
-  try {
-    m = npy::load_matrix(path);
-  } catch (const InvalidArgument& e) {
-    throw ArgumentError(argument, path, without_path(e.what(), path));
-  } catch (const IoError& e) {
-    throw ArgumentError(argument, path, without_path(e.what(), path));
-  }
+  MatrixXd m = load_argument(argument, path, [](const std::string& p) { return npy::load_matrix(p); });
   if (!m.allFinite()) {
     for (Index r = 0; r < m.rows(); ++r)  // the first in C order, as load_array names it
       for (Index c = 0; c < m.cols(); ++c)
