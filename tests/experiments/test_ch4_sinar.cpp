@@ -56,7 +56,7 @@ void check_rows(const RunSummary& s) {
 
 TEST_CASE("every chapter 4 SINAR experiment is registered with its config", "[ch4]") {
   register_builtin_experiments();
-  for (const char* id : {"ch4.event.sinar", "ch4.resample-vs-size", "ch4.pose.S4", "ch4.pose.S5", "ch4.loc.S6",
+  for (const char* id : {"ch4.event.sinar", "ch4.event.epuck", "ch4.resample-vs-size", "ch4.pose.S4", "ch4.pose.S5", "ch4.loc.S6",
                          "ch4.loc.S6mov", "ch4.loc.S7", "ch4.kidnap.S6"}) {
     INFO(id);
     const auto e = find_experiment(id);
@@ -79,6 +79,30 @@ TEST_CASE("ch4.event.sinar runs end to end on a tiny configuration", "[ch4]") {
   REQUIRE(test.rcnav_mean > 50.0);
   REQUIRE(row_named(s, "test TP event 1").n >= 1);
   REQUIRE(s.result.figures.size() == 1);
+}
+
+TEST_CASE("ch4.event.epuck runs end to end in E1 with the e-puck on ODE physics", "[ch4][epuck]") {
+  // E1 itself (an e-puck world needs centimetres and waypoints), a short run, tiny reservoirs.
+  const std::vector<std::string> o = {"data.steps=12000", "reservoir.size=30", "reservoir.warmup=10",
+                                      "protocol.reservoirs=2", "protocol.folds=3"};
+  const auto s = rcnav::test::run_with("ch4.event.epuck", o, fresh_dir("ch4.event.epuck"));
+  check_rows(s);
+  const auto& test = row_named(s, "test CR");
+  REQUIRE(test.n == 2);
+  REQUIRE(test.thesis.value() == Approx(92.3));
+  REQUIRE(test.rcnav_mean > 50.0);  // "no event" dominates E1 as S3
+  REQUIRE(row_named(s, "test TP event 4").n == 2);
+  REQUIRE(s.result.details["run"]["collisions"].get<int>() == 0);  // the waypoint follower keeps off the walls
+  REQUIRE(s.result.details["event_steps"].size() == 4);
+  // The e-puck keys are checked.
+  auto bad = [&](const std::string& kv) {
+    auto with = o;
+    with.push_back(kv);
+    return rcnav::test::run_with("ch4.event.epuck", with, fresh_dir("ch4.event.epuck.bad"));
+  };
+  REQUIRE_THROWS_WITH(bad("robot.variant=\"epuck9\""), Catch::Contains("robot.variant") && Catch::Contains("epuck9"));
+  REQUIRE_THROWS_WITH(bad("robot.dynamics=\"fast\""), Catch::Contains("robot.dynamics"));
+  REQUIRE_THROWS_WITH(bad("world.robot=\"rover\""), Catch::Contains("world.robot"));
 }
 
 TEST_CASE("ch4.resample-vs-size gives one row per grid point and the plot", "[ch4]") {

@@ -1,5 +1,5 @@
 #pragma once
-// Factories of the chapter 4 SINAR experiments (one .cpp file each).
+// Factories of the chapter 4 experiments.
 #include <memory>
 
 #include "rcnav/experiments/experiment.hpp"
@@ -7,6 +7,7 @@
 namespace rcnav::experiments::ch4 {
 
 std::shared_ptr<const Experiment> make_event_sinar();        // ch4.event.sinar
+std::shared_ptr<const Experiment> make_event_epuck();        // ch4.event.epuck
 std::shared_ptr<const Experiment> make_resample_vs_size();   // ch4.resample-vs-size
 std::shared_ptr<const Experiment> make_pose_s4();            // ch4.pose.S4
 std::shared_ptr<const Experiment> make_pose_s5();            // ch4.pose.S5

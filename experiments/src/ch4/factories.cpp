@@ -1,12 +1,11 @@
-// Experiments of this chapter, in catalogue order (the SINAR ones; the e-puck ones are in
-// other hands).
+// Experiments of this chapter, in catalogue order.
 #include "builtin_factories.hpp"
 #include "ch4/experiments.hpp"
 
 namespace rcnav::experiments {
 
 std::vector<ExperimentFactory> ch4_factories() {
-  return {ch4::make_event_sinar, ch4::make_resample_vs_size, ch4::make_pose_s4,   ch4::make_pose_s5,
+  return {ch4::make_event_sinar, ch4::make_event_epuck, ch4::make_resample_vs_size, ch4::make_pose_s4,   ch4::make_pose_s5,
           ch4::make_location_s6, ch4::make_location_s6mov,  ch4::make_location_s7, ch4::make_kidnap_s6};
 }
 

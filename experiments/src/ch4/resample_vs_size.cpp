@@ -10,7 +10,7 @@
 #include "ch4/ch4_common.hpp"
 #include "ch4/classification_task.hpp"
 #include "ch4/experiments.hpp"
-#include "ch4/sinar_data.hpp"
+#include "ch4/event_data.hpp"
 #include "rcnav/experiments/configs.hpp"
 #include "rcnav/experiments/svg_plot.hpp"
 #include "rcnav/kernels/error.hpp"
@@ -40,13 +40,8 @@ class ResampleVsSize final : public Experiment {
       if (s < 1) throw InvalidArgument(fmt::format("grid.size: {} must be >= 1", s));
     const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 1, 1000));
     const int n = reservoir_count(c);
-    const auto geometry = load_geometry(cfg);
-    const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
-    const auto rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id()), 1}), steps);
-    const auto labels = event_labels(geometry->spec());
-    const ClassData data =
-        make_class_data(sensor_inputs(rec, cfg.boolean("data.turn_input"), robot_from_config(cfg).max_turn_deg),
-                        class_indices(rec.event(), labels), labels, parse_relabel(cfg.string("targets.relabel")));
+    const EventData ed = record_event_data(cfg, derive_seed(c.seed, {hash_name(id()), 1}));
+    const ClassData& data = ed.data;
 
     const std::size_t nd = dts.size(), ns = sizes.size();
     const int tasks = static_cast<int>(nd * ns) * n;
@@ -102,7 +97,7 @@ class ResampleVsSize final : public Experiment {
       res.claims.push_back({"performance deteriorates for d_t beyond 30", row[dmax] < row[best],
                             fmt::format("n_r = {}: best {:.1f} % at d_t = {}, {:.1f} % at d_t = {}", sizes[large],
                                         row[best], dts[best], row[dmax], dts[dmax])});
-    res.details = {{"grid", grid}, {"best_downsample_largest_reservoir", dts[best]}, {"steps", steps}};
+    res.details = {{"grid", grid}, {"best_downsample_largest_reservoir", dts[best]}, {"steps", ed.steps}};
     return res;
   }
 };

@@ -1,25 +1,30 @@
-// ch4.event.sinar: event detection in S3 (Tables 4.2, 4.3; Fig. 4.4). One 126,000-step run
-// of the explorer, 4 events, thresholded WTA (2.22) on Fisher-relabelled (2.24) targets,
-// k-fold cross-validation over contiguous blocks, one statistic per random reservoir.
+// ch4.event.sinar and ch4.event.epuck: event detection (Tables 4.2, 4.3; Fig. 4.4). One
+// recorded run (SINAR explorer in S3, 126,000 steps; e-puck waypoint follower in E1, 120,000
+// steps; event_data.hpp), 4 events, thresholded WTA (2.22) on Fisher-relabelled (2.24)
+// targets, k-fold cross-validation over contiguous blocks, one statistic per random reservoir.
 #include <chrono>
 #include <cmath>
 
 #include "ch4/ch4_common.hpp"
 #include "ch4/classification_task.hpp"
+#include "ch4/event_data.hpp"
 #include "ch4/experiments.hpp"
 #include "ch4/figures.hpp"
-#include "ch4/sinar_data.hpp"
 #include "rcnav/experiments/configs.hpp"
 #include "rcnav/kernels/random.hpp"
 
 namespace rcnav::experiments::ch4 {
 namespace {
 
-class EventSinar final : public Experiment {
+class EventDetection final : public Experiment {
  public:
-  std::string id() const override { return "ch4.event.sinar"; }
+  EventDetection(std::string id, std::string env, std::string figure)
+      : id_(std::move(id)), env_(std::move(env)), figure_(std::move(figure)) {}
+  std::string id() const override { return id_; }
   int chapter() const override { return 4; }
-  std::string measures() const override { return "event detection in S3: CR and per-event TP (Table 4.3)"; }
+  std::string measures() const override {
+    return "event detection in " + env_ + ": CR and per-event TP (Table 4.3)";
+  }
   std::string default_config() const override { return std::string(embedded_config(id())); }
 
   ExperimentResult run(const RunContext& c) const override {
@@ -27,16 +32,9 @@ class EventSinar final : public Experiment {
     const auto spec0 = reservoir_from_config(cfg);
     const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 1, 1000));
     const int n = reservoir_count(c);
-    const auto geometry = load_geometry(cfg);
-    const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id()), 1}), steps);
-    const double sim_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-    const auto labels = event_labels(geometry->spec());
-    const ClassData data = make_class_data(sensor_inputs(rec, cfg.boolean("data.turn_input"), robot_from_config(cfg).max_turn_deg),
-                                           class_indices(rec.event(), labels), labels,
-                                           parse_relabel(cfg.string("targets.relabel")));
+    const EventData ed = record_event_data(cfg, derive_seed(c.seed, {hash_name(id()), 1}));
+    const auto& labels = ed.labels;
+    const ClassData& data = ed.data;
     std::vector<ClassificationOutcome> outcome(static_cast<std::size_t>(n));
     for_each_reservoir(n, c.progress, [&](int r) {
       auto spec = spec0;
@@ -52,7 +50,7 @@ class EventSinar final : public Experiment {
       test.push_back(o.test_cr);
       for (std::size_t e = 0; e < labels.size(); ++e) tp[e].push_back(o.test_tp(static_cast<Index>(e)));
     }
-    const std::string why = "our S3 map, events and explorer are re-creations of figures the thesis does not publish";
+    const std::string why = "our " + env_ + " map, events and controller are re-creations of figures the thesis does not publish";
     auto row = make_row(id(), "train CR", "%", stat_of(train), cfg, "thesis.train_cr");
     note_if_notable(row, why);
     res.rows.push_back(row);
@@ -75,23 +73,34 @@ class EventSinar final : public Experiment {
     res.rows.push_back(row);
     const auto truth = true_labels(data.eval, labels, f.test.begin, f.test.end);
     const auto pred = predicted_labels(o0.last_outputs, labels);
-    label_time_plot("Fig. 4.4(a): event detection in S3 (test data, reservoir 0)", "event (0 = none)", truth, pred,
-                    spec0.downsample, f.test.begin)
-        .save((c.out_dir / "fig4_4_events.svg").string());
-    res.figures.push_back({"fig4_4_events.svg", "Fig. 4.4(a): actual (grey) vs predicted events (black, red = wrong)"});
+    const std::string file = "fig4_4" + figure_ + "_events_" + env_ + ".svg";
+    label_time_plot("Fig. 4.4(" + figure_ + "): event detection in " + env_ + " (test data, reservoir 0)",
+                    "event (0 = none)", truth, pred, spec0.downsample, f.test.begin)
+        .save((c.out_dir / file).string());
+    res.figures.push_back({file, "Fig. 4.4(" + figure_ + "): actual (grey) vs predicted events (black, red = wrong)"});
 
     nlohmann::json events = nlohmann::json::object();
     for (std::size_t e = 0; e < labels.size(); ++e)
       events[std::to_string(labels[e])] = (data.eval.col(static_cast<Index>(e)).array() > 0).count();
-    res.details = {{"steps", steps},           {"event_steps", events},
-                   {"collisions", rec.collisions()}, {"captures", rec.captures()},
-                   {"simulation_seconds", sim_s}, {"test_cr_per_reservoir", test}};
+    res.details = {{"steps", ed.steps},
+                   {"event_steps", events},
+                   {"run", ed.stats},
+                   {"simulation_seconds", ed.simulation_seconds},
+                   {"test_cr_per_reservoir", test}};
     return res;
   }
+
+ private:
+  std::string id_, env_, figure_;
 };
 
 }  // namespace
 
-std::shared_ptr<const Experiment> make_event_sinar() { return std::make_shared<EventSinar>(); }
+std::shared_ptr<const Experiment> make_event_sinar() {
+  return std::make_shared<EventDetection>("ch4.event.sinar", "S3", "a");
+}
+std::shared_ptr<const Experiment> make_event_epuck() {
+  return std::make_shared<EventDetection>("ch4.event.epuck", "E1", "b");
+}
 
 }  // namespace rcnav::experiments::ch4
