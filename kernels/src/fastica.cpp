@@ -15,6 +15,7 @@
 
 #include "detail/eigen_serial_scope.hpp"
 #include "detail/fastica_passes.hpp"
+#include "detail/huge_pages.hpp"
 #include "detail/message.hpp"
 #include "detail/parallel.hpp"
 #include "detail/ridge_lapack.hpp"
@@ -89,6 +90,7 @@ Whitening whiten(const Eigen::Ref<const MatrixXd>& X, Index k, double cutoff) {
 
   // Z = (X - mean) K over fixed row chunks (no reduction: any split gives the same numbers).
   w.Z.resize(T, k);
+  detail::advise_huge_pages(w.Z.data(), static_cast<std::size_t>(w.Z.size()) * sizeof(double));
   const VectorXd offset = w.K.transpose() * w.mean;
   const Index chunks = (T + kIcaChunkRows - 1) / kIcaChunkRows;
   detail::parallel_run(cheap * static_cast<double>(k) < 4.0e6 ? 1 : kernel_threads(),

@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 
+#include "detail/huge_pages.hpp"
 #include "rcnav/kernels/atomic_file.hpp"
 #include "rcnav/kernels/error.hpp"
 
@@ -507,6 +508,7 @@ MatrixXd load_matrix(const std::filesystem::path& path) {
   const Index rows = h.shape.empty() ? 1 : static_cast<Index>(h.shape[0]);
   const Index cols = h.shape.size() == 2 ? static_cast<Index>(h.shape[1]) : 1;
   MatrixXd m(rows, cols);
+  kernels::detail::advise_huge_pages(m.data(), static_cast<std::size_t>(m.size()) * sizeof(double));
   if (h.fortran || cols == 1 || rows == 1) {
     // The file already holds the column-major layout: read it in place.
     file.read_exactly_at(h.data_offset, reinterpret_cast<char*>(m.data()), h.data_bytes);

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "detail/eigen_serial_scope.hpp"
+#include "detail/huge_pages.hpp"
 #include "detail/message.hpp"
 #include "detail/ridge_lapack.hpp"
 #include "detail/sfa_products.hpp"
@@ -95,7 +96,10 @@ void SfaAccumulator::fold(Sums& sums, const MatrixXd& chunk, Index rows, MatrixX
   // Differences: the first row against the last row of the previous chunk (if any).
   const Index first = sums.has_last ? 0 : 1;
   const Index d_rows = rows - first;
-  if (diff.rows() < rows || diff.cols() != n) diff.resize(rows, n);  // short series: small buffers
+  if (diff.rows() < rows || diff.cols() != n) {  // short series: small buffers
+    diff.resize(rows, n);
+    detail::advise_huge_pages(diff.data(), static_cast<std::size_t>(diff.size()) * sizeof(double));
+  }
   {
     detail::EigenSerialScope serial;
     if (sums.has_last) diff.row(0) = S.row(0) - sums.last.transpose();
@@ -128,8 +132,10 @@ void SfaAccumulator::append(const Block& block) {
   if (samples_ == 0) shift_ = block.row(0).transpose();
   // The chunk buffer grows to kSfaChunkRows only when that many rows come: fresh pages cost a
   // fault each, and two full-size buffers (40 MB at n = 317) were most of a 3,000-row fit.
-  if (const Index need = std::min(kSfaChunkRows, pending_rows_ + block.rows()); pending_.rows() < need)
+  if (const Index need = std::min(kSfaChunkRows, pending_rows_ + block.rows()); pending_.rows() < need) {
     pending_.conservativeResize(need, features_);
+    detail::advise_huge_pages(pending_.data(), static_cast<std::size_t>(pending_.size()) * sizeof(double));
+  }
   // Copied in strips of rows that fit in cache: a row-major block read column by column over
   // thousands of rows misses the TLB on every element (3 s of 5 on 172,800 x 608).
   const Index strip = std::max<Index>(1, (Index{1} << 15) / features_);

@@ -139,6 +139,12 @@ TEST_CASE("round trips keep shapes and values exactly", "[npy]") {
     CHECK(a.shape == std::vector<std::size_t>{7, 5});
     CHECK(a.data[1] == m(0, 1));  // C order: second element is row 0, column 1
   }
+  SECTION("a matrix large enough for huge pages (9 MB) loads exactly") {
+    rcnav::MatrixXd m(1200, 1000);
+    for (auto i = 0; i < m.size(); ++i) m.data()[i] = rng.normal();
+    rcnav::npy::save_matrix(dir / "big.npy", m);
+    CHECK(rcnav::npy::load_matrix(dir / "big.npy") == m);
+  }
   SECTION("1-D vector loads as a column") {
     rcnav::VectorXd v(4);
     v << 1, -2, 3.5, 1e-300;

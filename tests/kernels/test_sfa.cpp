@@ -222,4 +222,10 @@ TEST_CASE("A rebuilt SfaModel transforms like the trained one", "[sfa]") {
   const MatrixXd expected =
       ((Xnew.rowwise() - model.mean().transpose()) * model.scale().cwiseInverse().asDiagonal()) * model.weights();
   CHECK((copy.transform(Xnew) - expected).cwiseAbs().maxCoeff() < 1e-10);
+  // A long series: the output buffer (9.6 MB) is large enough to be advised huge pages.
+  const MatrixXd Xlong = mixture(sources(600'000, 4, 73), 74);
+  const MatrixXd long_expected =
+      ((Xlong.rowwise() - model.mean().transpose()) * model.scale().cwiseInverse().asDiagonal()) * model.weights();
+  REQUIRE(Xlong.rows() * 2 * 8 >= 4 * (1 << 21));
+  CHECK((copy.transform(Xlong) - long_expected).cwiseAbs().maxCoeff() < 1e-10);
 }

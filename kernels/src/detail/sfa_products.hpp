@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "eigen_serial_scope.hpp"
+#include "huge_pages.hpp"
 #include "parallel.hpp"
 #include "rcnav/kernels/threading.hpp"
 #include "rcnav/kernels/types.hpp"
@@ -18,6 +19,7 @@ inline MatrixXd chunked_affine_product(const Eigen::Ref<const MatrixXd>& X, cons
                                        const VectorXd& offset) {
   const Index T = X.rows();
   MatrixXd Y(T, E.cols());
+  advise_huge_pages(Y.data(), static_cast<std::size_t>(Y.size()) * sizeof(double));
   const Index chunks = (T + kProductChunkRows - 1) / kProductChunkRows;
   const double work = static_cast<double>(T) * static_cast<double>(X.cols()) *
                       static_cast<double>(E.cols());
