@@ -61,7 +61,7 @@ void ica(const IcaArgs& a) {
   const auto fit_start = std::chrono::steady_clock::now();  // the fit alone, not file I/O
   const kernels::FastIcaModel model = kernels::fit_fastica(X, options);
   const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
-  save_array("--out", a.out, npy::from_matrix(model.transform(X)));
+  save_matrix_argument("--out", a.out, model.transform(X));
   if (!a.save_model.empty()) save_model(a.save_model, model);
   std::cout << fmt::format("ica: {} rows, {} inputs, {} components, fun {}, {} decorrelation, iterations: {}, "
                            "converged: {}, kurtosis [{} .. {}], fit {:.3f} s\n",

@@ -50,8 +50,7 @@ void sfa(const SfaArgs& a) {
   const kernels::SfaModel model = kernels::fit_sfa(X, options);
   const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
 
-  const npy::Array y = npy::from_matrix(model.transform(X));
-  save_array("--out", a.out, y);
+  save_matrix_argument("--out", a.out, model.transform(X));
   if (!a.save_model.empty()) save_model(a.save_model, model);
   std::cout << fmt::format("sfa: {} rows, {} inputs, {} outputs, {} degenerate input directions dropped, "
                            "Delta [{} .. {}], fit {:.3f} s\n",

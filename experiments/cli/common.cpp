@@ -157,6 +157,14 @@ void save_array(const std::string& argument, const std::string& path, const npy:
   }
 }
 
+void save_matrix_argument(const std::string& argument, const std::string& path, const MatrixXd& m) {
+  try {
+    npy::save_matrix(path, m);
+  } catch (const IoError& e) {
+    throw ArgumentError(argument, path, without_path(e.what(), path));
+  }
+}
+
 npy::Array vector_array(const VectorXd& v) {
   npy::Array a;
   a.shape = {static_cast<std::size_t>(v.size())};

@@ -96,6 +96,8 @@ std::string number_text(double v);
 void require_output_folder(const std::string& argument, const std::string& path);
 // Writes atomically; IoError becomes an ArgumentError naming the argument.
 void save_array(const std::string& argument, const std::string& path, const npy::Array& a);
+// The same for a matrix, streamed to the file in blocks of rows (no C-order copy in memory).
+void save_matrix_argument(const std::string& argument, const std::string& path, const MatrixXd& m);
 // A 1-D array of shape (n,).
 npy::Array vector_array(const VectorXd& v);
 // Writes named .npy parts of a model into folder `dir` (created if missing), e.g.

@@ -115,8 +115,7 @@ void SfaAccumulator::fold(Sums& sums, const MatrixXd& chunk, Index rows, MatrixX
   sums.has_last = true;
 }
 
-template <class Block>
-void SfaAccumulator::append(const Block& block) {
+void SfaAccumulator::add(const Eigen::Ref<const MatrixXd>& block) {
   if (block.cols() != features_)
     throw InvalidArgument(detail::message("SfaAccumulator::add: block has ", block.cols(),
                                           " columns, expected features = ", features_));
@@ -136,12 +135,9 @@ void SfaAccumulator::append(const Block& block) {
     pending_.conservativeResize(need, features_);
     detail::advise_huge_pages(pending_.data(), static_cast<std::size_t>(pending_.size()) * sizeof(double));
   }
-  // Copied in strips of rows that fit in cache: a row-major block read column by column over
-  // thousands of rows misses the TLB on every element (3 s of 5 on 172,800 x 608).
-  const Index strip = std::max<Index>(1, (Index{1} << 15) / features_);
   Index r = 0;
   while (r < block.rows()) {
-    const Index take = std::min({block.rows() - r, kSfaChunkRows - pending_rows_, strip});
+    const Index take = std::min(block.rows() - r, kSfaChunkRows - pending_rows_);
     pending_.middleRows(pending_rows_, take) =
         block.middleRows(r, take).rowwise() - shift_.transpose();
     pending_rows_ += take;
@@ -152,12 +148,6 @@ void SfaAccumulator::append(const Block& block) {
     }
   }
   samples_ += block.rows();
-}
-
-void SfaAccumulator::add(const Eigen::Ref<const MatrixXd>& block) { append(block); }
-
-void SfaAccumulator::add_row_major(const Eigen::Ref<const RowMajorMatrixX<double>>& block) {
-  append(block);
 }
 
 SfaModel SfaAccumulator::fit(const SfaOptions& options) const {

@@ -136,19 +136,12 @@ TEST_CASE("SFA sums do not depend on block sizes nor on the thread count", "[sfa
   SfaAccumulator acc(12);
   for (Index r = 0; r < 9000; r += 777) acc.add(X.middleRows(r, std::min<Index>(777, 9000 - r)));
   const SfaModel blocks = acc.fit(o);
-  // The same rows in C order (as a .npy file holds them), in other blocks.
-  const rcnav::RowMajorMatrixX<double> R = X;
-  SfaAccumulator acc_rows(12);
-  for (Index r = 0; r < 9000; r += 5000) acc_rows.add_row_major(R.middleRows(r, std::min<Index>(5000, 9000 - r)));
-  const SfaModel rows = acc_rows.fit(o);
   set_thread_count(0);
   REQUIRE(one.weights() == two.weights());
   REQUIRE(one.delta() == two.delta());
   REQUIRE(Y1 == Y2);
   REQUIRE(blocks.weights() == one.weights());
   REQUIRE(blocks.mean() == one.mean());
-  REQUIRE(rows.weights() == one.weights());
-  REQUIRE(rows.delta() == one.delta());
 }
 
 TEST_CASE("SFA with a singular B drops the degenerate direction and stays finite", "[sfa]") {

@@ -98,9 +98,6 @@ class SfaAccumulator {
   // Appends rows (time steps) that follow the rows added before. NaN/Inf -> InvalidArgument
   // naming the global row and the column; the accumulator is then unchanged.
   void add(const Eigen::Ref<const MatrixXd>& block);
-  // The same for rows in C order (e.g. a .npy file in memory): converted chunk by chunk into
-  // the internal buffer, without a column-major copy of the block.
-  void add_row_major(const Eigen::Ref<const RowMajorMatrixX<double>>& block);
 
   Index features() const noexcept { return features_; }
   Index samples() const noexcept { return samples_; }
@@ -119,9 +116,6 @@ class SfaAccumulator {
   };
   // Folds the first `rows` rows of `chunk` (shifted rows) into `sums`; `diff` is scratch.
   static void fold(Sums& sums, const MatrixXd& chunk, Index rows, MatrixXd& diff);
-  // add() for either storage order (defined and instantiated in sfa.cpp only).
-  template <class Block>
-  void append(const Block& block);
 
   Index features_ = 0;
   Index samples_ = 0;
