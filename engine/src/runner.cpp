@@ -1,5 +1,6 @@
 // EsnRunner (closed-loop steps with optional output forcing) and batched free runs.
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include <fmt/format.h>
@@ -75,6 +76,14 @@ void EsnRunner::set_state(const Eigen::Ref<const MatrixXd>& x, const MatrixXd& y
     m.fb = y_prev;
   else
     m.fb.setZero();
+}
+
+void EsnRunner::enable_state_noise(const std::vector<Index>& streams) {
+  Impl& m = *impl_;
+  if (static_cast<Index>(streams.size()) != batch())
+    throw InvalidArgument(fmt::format("streams: {} entries for a batch of {}", streams.size(), batch()));
+  const double variance = m.model.spec().noise_variance;
+  m.visit([&](auto& s) { s.enable_noise(std::sqrt(variance), noise_seed(m.model.spec()), streams); });
 }
 
 MatrixXd EsnRunner::state() const {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "rcnav/engine/closed_loop_training.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/kernels/error.hpp"
@@ -30,8 +31,8 @@ Esn sine_generator() {
   s.feedback = true;
   s.feedback_fraction = 1.0;
   s.feedback_scaling = 1.0;
-  s.noise_variance = 1e-8;  // state noise (2.20) stabilises the closed loop
-  s.ridge = 1e-8;
+  s.noise_variance = 1e-6;  // state noise (2.20) stabilises the closed loop
+  s.ridge = 1e-6;
   s.warmup = 100;
   s.readout_input = false;
   Esn esn = Esn::generate(s, 0, 1);
@@ -165,4 +166,164 @@ TEST_CASE("run upsamples back to the original rate on request", "[runner]") {
   REQUIRE(high.rows() == 31);
   CHECK(high.row(4) == low.row(1));
   CHECK(high.row(30) == low.row(10));
+}
+
+namespace {
+
+// A robot-like pose task: y moves by 0.01 per step in direction u0 = +-1 and bounces at 0 and
+// 1; u1 signals only the last 0.1 before either end (a wall in sensor range). Between the
+// ends the position must be integrated through the feedback loop. Both inputs carry
+// N(0, input_noise) noise.
+struct BounceTask {
+  MatrixXd u, y;
+};
+
+BounceTask bounce(Index rows, std::uint64_t seed, double input_noise) {
+  Rng rng(seed);
+  BounceTask b{MatrixXd(rows, 2), MatrixXd(rows, 1)};
+  double y = 0.5, d = 1.0;
+  for (Index t = 0; t < rows; ++t) {
+    if (rng.uniform() < 0.004) d = -d;
+    y += 0.01 * d;
+    if (y > 1.0) {
+      y = 2.0 - y;
+      d = -1.0;
+    }
+    if (y < 0.0) {
+      y = -y;
+      d = 1.0;
+    }
+    b.u(t, 0) = d + input_noise * rng.normal();
+    b.u(t, 1) = std::max(0.0, 1.0 - std::min(y, 1.0 - y) / 0.1) + input_noise * rng.normal();
+    b.y(t, 0) = y;
+  }
+  return b;
+}
+
+Esn bounce_model() {
+  ReservoirSpec s;
+  s.size = 100;
+  s.spectral_radius = 0.9;
+  s.input_scaling = 0.5;
+  s.feedback = true;
+  s.feedback_fraction = 0.5;
+  s.feedback_scaling = 0.5;
+  s.noise_variance = 1e-6;
+  s.ridge = 1e-6;
+  s.warmup = 50;
+  s.seed = 11;
+  return Esn::generate(s, 2, 1);
+}
+
+// Free run over the test inputs from the zero state with the true first output fed back.
+double free_run_nmse(const Esn& esn, const BounceTask& test) {
+  EsnRunner runner(esn);
+  runner.set_state(VectorXd::Zero(esn.size()), test.y.topRows(1));
+  MatrixXd out(test.u.rows() - 1, 1);
+  for (Index t = 1; t < test.u.rows(); ++t) out(t - 1, 0) = runner.step(test.u.row(t).transpose())(0, 0);
+  return nmse(out, test.y.bottomRows(test.y.rows() - 1))(0);
+}
+
+TrainingSums teacher_forced_sums(const Esn& esn, const BounceTask& data) {
+  return accumulate_training_sums(esn, std::span<const MatrixXd>(&data.u, 1), std::span<const MatrixXd>(&data.y, 1));
+}
+
+}  // namespace
+
+TEST_CASE("closed-loop training keeps a free run bounded where teacher forcing's diverges", "[runner][closed_loop]") {
+  // Input noise as large as the signal: the teacher-forced readout's loop runs away.
+  const BounceTask data = bounce(3000, 1, 1.0), test = bounce(1500, 2, 1.0);
+  Esn esn = bounce_model();
+  TrainingSums sums = teacher_forced_sums(esn, data);
+  esn.set_readout(solve_readout(esn, sums));
+  const double teacher_forced = free_run_nmse(esn, test);
+  ClosedLoopOptions o;
+  o.passes = 16;
+  const TrainReport report = train_closed_loop(esn, sums, data.u, data.y, o);
+  const double closed_loop = free_run_nmse(esn, test);
+  INFO("free-run NMSE: teacher forcing " << teacher_forced << ", closed loop " << closed_loop);
+  CHECK(teacher_forced > 5.0);
+  CHECK(closed_loop < 1.5);
+  // The sums hold the teacher-forced rows and 16 passes of closed-loop rows.
+  CHECK(report.samples == 17 * (3000 - 50));
+}
+
+TEST_CASE("one closed-loop pass adds exactly the states of a free run from a forced warm-up", "[runner][closed_loop]") {
+  const BounceTask data = bounce(400, 3, 0.1);
+  Esn esn = bounce_model();
+  TrainingSums sums = teacher_forced_sums(esn, data);
+  esn.set_readout(solve_readout(esn, sums));
+  // By hand: teacher-force the 50 warm-up rows, run free after, collect z.
+  const Index w = esn.spec().warmup;
+  EsnRunner loop(esn);
+  OutputForcing all{{true}, MatrixXd(1, 1)};
+  MatrixXd z(data.u.rows() - w, esn.layout().features());
+  for (Index t = 0; t < data.u.rows(); ++t) {
+    if (t < w) {
+      all.values(0, 0) = data.y(t, 0);
+      loop.step(data.u.row(t).transpose(), all);
+    } else {
+      loop.step(data.u.row(t).transpose());
+      z.row(t - w) = loop.extended_state().col(0).transpose();
+    }
+  }
+  TrainingSums expected = sums;
+  expected.gram.add(z, data.y.bottomRows(data.y.rows() - w));
+  ClosedLoopOptions o;
+  o.passes = 1;
+  train_closed_loop(esn, sums, data.u, data.y, o);
+  CHECK((sums.gram.xtx() - expected.gram.xtx()).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK((sums.gram.xty() - expected.gram.xty()).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(sums.target_sum(0) == Approx(2.0 * expected.target_sum(0)).epsilon(1e-12));
+  CHECK((esn.readout().weights - solve_readout(esn, expected).weights).cwiseAbs().maxCoeff() < 1e-9);
+}
+
+TEST_CASE("a fully forced runner with state noise reproduces the harvested training states", "[runner][closed_loop]") {
+  const BounceTask data = bounce(200, 4, 0.1);
+  ReservoirSpec s = bounce_model().spec();
+  s.noise_variance = 1e-3;
+  const Esn esn = Esn::generate(s, 2, 1);
+  HarvestOptions ho;
+  ho.training = true;
+  const MatrixXd harvested = harvest(esn, data.u, data.y, ho);
+  EsnRunner runner(esn);
+  runner.enable_state_noise({0});
+  OutputForcing all{{true}, MatrixXd(1, 1)};
+  double worst = 0.0;
+  for (Index t = 0; t < data.u.rows(); ++t) {
+    all.values(0, 0) = data.y(t, 0);
+    runner.step(data.u.row(t).transpose(), all);
+    worst = std::max(worst, (runner.state().col(0).transpose() - harvested.row(t)).cwiseAbs().maxCoeff());
+  }
+  CHECK(worst < 1e-12);
+  // Another stream draws other noise.
+  EsnRunner other(esn);
+  other.enable_state_noise({1});
+  all.values(0, 0) = data.y(0, 0);
+  other.step(data.u.row(0).transpose(), all);
+  CHECK((other.state().col(0).transpose() - harvested.row(0)).cwiseAbs().maxCoeff() > 1e-4);
+  REQUIRE_THROWS_WITH(other.enable_state_noise({0, 1}), Catch::Contains("streams"));
+}
+
+TEST_CASE("closed-loop training rejects bad options and models", "[runner][closed_loop]") {
+  const BounceTask data = bounce(200, 5, 0.1);
+  Esn esn = bounce_model();
+  TrainingSums sums = teacher_forced_sums(esn, data);
+  ClosedLoopOptions o;
+  REQUIRE_THROWS_WITH(train_closed_loop(esn, sums, data.u, data.y, o), Catch::Contains("trained"));
+  esn.set_readout(solve_readout(esn, sums));
+  o.passes = 0;
+  REQUIRE_THROWS_WITH(train_closed_loop(esn, sums, data.u, data.y, o), Catch::Contains("closed_loop.passes: 0"));
+  o.passes = 2;
+  REQUIRE_THROWS_WITH(train_closed_loop(esn, sums, data.u.leftCols(1), data.y, o), Catch::Contains("inputs"));
+  REQUIRE_THROWS_WITH(train_closed_loop(esn, sums, data.u, data.y.topRows(10), o), Catch::Contains("targets"));
+  MatrixXd bad = data.u;
+  bad(7, 1) = std::nan("");
+  REQUIRE_THROWS_WITH(train_closed_loop(esn, sums, bad, data.y, o), Catch::Contains("NaN"));
+  ReservoirSpec s = esn.spec();
+  s.feedback = false;
+  Esn plain = Esn::generate(s, 2, 1);
+  TrainingSums ps = teacher_forced_sums(plain, data);
+  plain.set_readout(solve_readout(plain, ps));
+  REQUIRE_THROWS_WITH(train_closed_loop(plain, ps, data.u, data.y, o), Catch::Contains("feedback"));
 }

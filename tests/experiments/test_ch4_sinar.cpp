@@ -123,7 +123,20 @@ TEST_CASE("ch4.pose.S4 regresses the pose with output feedback", "[ch4]") {
   REQUIRE(std::isfinite(r.rcnav_mean));
   REQUIRE(r.rcnav_mean >= 0.0);
   REQUIRE(r.thesis.value() == Approx(0.025));
-  REQUIRE(s.result.figures.size() == 1);
+  // The config's closed-loop passes add their own rows (and figure) beside the thesis protocol.
+  const auto& cl = row_named(s, "test NMSE (mean of x, y, heading), closed-loop trained");
+  REQUIRE(cl.n == 2);
+  REQUIRE(std::isfinite(cl.rcnav_mean));
+  REQUIRE(cl.thesis.value() == Approx(0.025));
+  WARN("tiny S4 free-run NMSE: teacher forcing " << r.rcnav_mean << ", closed loop " << cl.rcnav_mean);
+  REQUIRE(s.result.figures.size() == 2);
+  REQUIRE(s.result.details["closed_loop_passes"] == 32);
+  // Without passes: the thesis's rows only.
+  const auto plain = run_tiny("ch4.pose.S4", {"reservoir.downsample=5", "protocol.train_samples=400",
+                                              "protocol.test_samples=100", "training.closed_loop_passes=0"});
+  REQUIRE(plain.result.figures.size() == 1);
+  for (const auto& row : plain.result.rows) REQUIRE(row.metric.find("closed-loop") == std::string::npos);
+  REQUIRE(row_named(plain, "test NMSE (mean").rcnav_mean == Approx(r.rcnav_mean).epsilon(1e-12));
 }
 
 TEST_CASE("ch4.loc.S6 compares leak and no leak with a claim", "[ch4]") {

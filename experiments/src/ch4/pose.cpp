@@ -3,14 +3,17 @@
 // plus ridge; test: the reservoir continues from the last training state and feeds back its
 // own predictions (free run). NMSE (2.25) of the test set at the reservoir rate, averaged over
 // the 3 outputs, per random reservoir.
+//
+// rcnav's extension (training.closed_loop_passes = P > 0), reported in rows of its own beside
+// the thesis protocol: the same network after P passes of engine::train_closed_loop.
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "ch4/ch4_common.hpp"
 #include "ch4/experiments.hpp"
-#include "ch4/readout_fit.hpp"
 #include "ch4/sinar_data.hpp"
+#include "rcnav/engine/closed_loop_training.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/experiments/configs.hpp"
@@ -22,12 +25,50 @@
 namespace rcnav::experiments::ch4 {
 namespace {
 
-struct PoseRun {
+struct FreeRun {
   VectorXd nmse;        // per output
   double mean_nmse = NAN;
-  double forced_nmse = NAN;  // teacher-forced (one-step) test NMSE, a diagnostic
   MatrixXd prediction;  // test rows x 3 (reservoir rate)
 };
+
+struct PoseRun {
+  FreeRun thesis;            // readout trained by teacher forcing only (the thesis's protocol)
+  FreeRun refined;           // after closed-loop passes (rcnav's extension; empty without)
+  double forced_nmse = NAN;  // teacher-forced (one-step) test NMSE, a diagnostic
+};
+
+// The test free run: the reservoir continues from the last teacher-forced training state
+// (feedback = the last training target) and feeds back its own predictions.
+FreeRun free_run(const engine::Esn& esn, const Eigen::Ref<const VectorXd>& x0, const Eigen::Ref<const VectorXd>& y0,
+                 const MatrixXd& u_test, const MatrixXd& y_test) {
+  engine::EsnRunner runner(esn, 1);
+  runner.set_state(x0, y0);
+  FreeRun out;
+  out.prediction.resize(u_test.rows(), y_test.cols());
+  for (Index t = 0; t < u_test.rows(); ++t)
+    out.prediction.row(t) = runner.step(u_test.row(t).transpose()).col(0).transpose();
+  out.nmse = engine::nmse(out.prediction, y_test);
+  out.mean_nmse = out.nmse.mean();
+  return out;
+}
+
+void add_nmse_rows(ExperimentResult& res, const std::string& id, const std::string& what, const std::vector<FreeRun>& runs,
+                   const Config& cfg, const std::string& note) {
+  std::vector<double> mean, px, py, ph;
+  for (const auto& p : runs) {
+    mean.push_back(p.mean_nmse);
+    px.push_back(p.nmse(0));
+    py.push_back(p.nmse(1));
+    ph.push_back(p.nmse(2));
+  }
+  auto row = make_row(id, "test NMSE (mean of x, y, heading)" + what, "NMSE", stat_of(mean), cfg, "thesis.test_nmse",
+                      "thesis.test_nmse_std");
+  note_if_notable(row, note);
+  res.rows.push_back(row);
+  res.rows.push_back(make_row(id, "test NMSE x" + what, "NMSE", stat_of(px), cfg, ""));
+  res.rows.push_back(make_row(id, "test NMSE y" + what, "NMSE", stat_of(py), cfg, ""));
+  res.rows.push_back(make_row(id, "test NMSE heading" + what, "NMSE", stat_of(ph), cfg, ""));
+}
 
 class PoseExperiment final : public Experiment {
  public:
@@ -50,6 +91,7 @@ class PoseExperiment final : public Experiment {
       throw InvalidArgument(fmt::format("protocol.train_samples: {} must exceed reservoir.warmup ({})", n_train,
                                         spec0.warmup));
     const int n = reservoir_count(c);
+    const int passes = static_cast<int>(cfg.integer_in("training.closed_loop_passes", 0, 1000));
     const int dt = spec0.downsample;
     const auto geometry = load_geometry(cfg);
     const std::int64_t steps = (n_train + n_test) * dt;
@@ -80,65 +122,78 @@ class PoseExperiment final : public Experiment {
       // Teacher-forced over the whole series: rows < n_train train the readout; the test rows
       // give the one-step (teacher-forced) diagnostic beside the free run.
       const MatrixXd z = engine::harvest(esn, u, y, ho);
-      kernels::GramAccumulator gram(z.cols(), 3);
-      gram.add(z.middleRows(spec.warmup, n_train - spec.warmup), y_train.middleRows(spec.warmup, n_train - spec.warmup));
-      esn.set_readout(solve_readout_from(esn, gram));
-      engine::EsnRunner runner(esn, 1);
-      runner.set_state(z.row(n_train - 1).head(esn.size()).transpose(), y_train.row(n_train - 1).transpose());
+      const auto z_fit = z.middleRows(spec.warmup, n_train - spec.warmup);
+      const auto y_fit = y_train.middleRows(spec.warmup, n_train - spec.warmup);
+      engine::TrainingSums sums{kernels::GramAccumulator(z.cols(), 3), y_fit.colwise().sum().transpose()};
+      sums.gram.add(z_fit, y_fit);
+      esn.set_readout(engine::solve_readout(esn, sums));
       PoseRun out;
       out.forced_nmse = engine::nmse(esn.readout().predict_rows(z.bottomRows(n_test)), y_test).mean();
-      out.prediction.resize(n_test, 3);
-      for (Index t = 0; t < n_test; ++t) out.prediction.row(t) = runner.step(u_test.row(t).transpose()).col(0).transpose();
-      out.nmse = engine::nmse(out.prediction, y_test);
-      out.mean_nmse = out.nmse.mean();
+      const VectorXd x0 = z.row(n_train - 1).head(esn.size()).transpose();
+      const VectorXd y0 = y_train.row(n_train - 1).transpose();
+      out.thesis = free_run(esn, x0, y0, u_test, y_test);
+      if (passes > 0) {
+        engine::ClosedLoopOptions clo;
+        clo.passes = passes;
+        engine::train_closed_loop(esn, sums, u.topRows(n_train), y_train, clo);
+        out.refined = free_run(esn, x0, y0, u_test, y_test);
+      }
       runs[static_cast<std::size_t>(r)] = std::move(out);
     });
 
     ExperimentResult res;
-    std::vector<double> mean, px, py, ph, forced;
+    std::vector<FreeRun> thesis_runs, refined_runs;
+    std::vector<double> forced;
     for (const auto& p : runs) {
-      mean.push_back(p.mean_nmse);
+      thesis_runs.push_back(p.thesis);
+      if (passes > 0) refined_runs.push_back(p.refined);
       forced.push_back(p.forced_nmse);
-      px.push_back(p.nmse(0));
-      py.push_back(p.nmse(1));
-      ph.push_back(p.nmse(2));
     }
-    auto row = make_row(id_, "test NMSE (mean of x, y, heading)", "NMSE", stat_of(mean), cfg, "thesis.test_nmse",
-                        "thesis.test_nmse_std");
-    note_if_notable(row, "our " + env_ + " map and explorer are re-creations; the thesis's pose normalisation "
-                         "and heading wrap-around are unspecified");
-    res.rows.push_back(row);
-    res.rows.push_back(make_row(id_, "test NMSE x", "NMSE", stat_of(px), cfg, ""));
-    res.rows.push_back(make_row(id_, "test NMSE y", "NMSE", stat_of(py), cfg, ""));
-    res.rows.push_back(make_row(id_, "test NMSE heading", "NMSE", stat_of(ph), cfg, ""));
+    add_nmse_rows(res, id_, "", thesis_runs, cfg,
+                  "our " + env_ + " map and explorer are re-creations; the thesis's pose normalisation and heading "
+                  "wrap-around are unspecified; trained by teacher forcing, the closed loop drifts (rows below: "
+                  "the same network with rcnav's closed-loop training passes)");
     res.rows.push_back(make_row(id_, "teacher-forced test NMSE (diagnostic, not in the thesis)", "NMSE",
                                 stat_of(forced), cfg, ""));
+    if (passes > 0)
+      add_nmse_rows(res, id_, fmt::format(", closed-loop trained ({} passes, rcnav)", passes), refined_runs, cfg,
+                    "rcnav's extension of the thesis's training (pose.cpp); the remaining gap is mostly heading");
 
-    // Fig. 4.11: desired (light) vs predicted (dark) pose on the test set, reservoir 0.
-    SvgPlot plot(fmt::format("Fig. 4.11: pose estimation in {} (test, reservoir 0)", env_), "test sample",
-                 "normalised pose");
-    const char* names[3] = {"x", "y", "heading"};
-    const char* light[3] = {"#9ecae1", "#a1d99b", "#fdae6b"};
-    const char* dark[3] = {"#08519c", "#006d2c", "#a63603"};
-    for (int k = 0; k < 3; ++k) {
-      Series want{std::string("desired ") + names[k], {}, {}, light[k], false};
-      Series got{std::string("RC ") + names[k], {}, {}, dark[k], false};
-      for (Index t = 0; t < n_test; ++t) {
-        want.x.push_back(static_cast<double>(t));
-        want.y.push_back(y_test(t, k));
-        got.x.push_back(static_cast<double>(t));
-        got.y.push_back(runs[0].prediction(t, k));
+    // Fig. 4.11: desired (light) vs predicted (dark) pose on the test set, reservoir 0; a second
+    // figure for the closed-loop trained readout.
+    auto figure = [&](const MatrixXd& prediction, const std::string& title, const std::string& file) {
+      SvgPlot plot(title, "test sample", "normalised pose");
+      const char* names[3] = {"x", "y", "heading"};
+      const char* light[3] = {"#9ecae1", "#a1d99b", "#fdae6b"};
+      const char* dark[3] = {"#08519c", "#006d2c", "#a63603"};
+      for (int k = 0; k < 3; ++k) {
+        Series want{std::string("desired ") + names[k], {}, {}, light[k], false};
+        Series got{std::string("RC ") + names[k], {}, {}, dark[k], false};
+        for (Index t = 0; t < n_test; ++t) {
+          want.x.push_back(static_cast<double>(t));
+          want.y.push_back(y_test(t, k));
+          got.x.push_back(static_cast<double>(t));
+          got.y.push_back(prediction(t, k));
+        }
+        plot.add(std::move(want)).add(std::move(got));
       }
-      plot.add(std::move(want)).add(std::move(got));
-    }
-    const std::string file = "fig4_11_pose_" + env_ + ".svg";
-    plot.save((c.out_dir / file).string());
-    res.figures.push_back({file, "Fig. 4.11: desired vs RC pose on the test set in " + env_});
+      plot.save((c.out_dir / file).string());
+      res.figures.push_back({file, title});
+    };
+    figure(runs[0].thesis.prediction, fmt::format("Fig. 4.11: pose estimation in {} (test, reservoir 0)", env_),
+           "fig4_11_pose_" + env_ + ".svg");
+    if (passes > 0)
+      figure(runs[0].refined.prediction,
+             fmt::format("Fig. 4.11 (rcnav): {} with closed-loop training, {} passes (test, reservoir 0)", env_, passes),
+             "fig4_11_pose_" + env_ + "_closed_loop.svg");
+    std::vector<double> mean;
+    for (const auto& p : thesis_runs) mean.push_back(p.mean_nmse);
     res.details = {{"steps", steps},
                    {"train_samples", n_train},
                    {"test_samples", n_test},
                    {"captures", rec.captures()},
                    {"collisions", rec.collisions()},
+                   {"closed_loop_passes", passes},
                    {"test_nmse_per_reservoir", mean}};
     return res;
   }

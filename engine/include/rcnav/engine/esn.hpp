@@ -163,6 +163,11 @@ class EsnRunner {
   void set_state(const Eigen::Ref<const MatrixXd>& x, const MatrixXd& y_prev = MatrixXd());
   MatrixXd state() const;                // n_r x B
   const MatrixXd& feedback() const noexcept;  // n_o x B: values fed back at the next step
+  // Adds the training state noise (2.20) of the model's spec.noise_variance to every later
+  // step, column b drawn from sequence index streams[b] exactly as harvesting with
+  // training = true draws sequence streams[b] (so a fully forced runner reproduces harvested
+  // training states). A zero noise_variance leaves the steps noise-free.
+  void enable_state_noise(const std::vector<Index>& streams);
 
   // One step for input u (n_i x B; 0 x B without inputs): updates x, returns the network's
   // outputs g(Wout z) (n_o x B, before forcing). Needs a trained model.
