@@ -7,7 +7,9 @@ without file I/O), and compares the results:
   SFA      per-output |corr| of rcnav's and MDP's slow features (both slowest first) and the
            relative difference of their Delta values;
   FastICA  each method's components against the true sources (|corr| after the best
-           one-to-one matching) and rcnav's against MDP's.
+           one-to-one matching) and rcnav's against MDP's. MDP runs twice: with its defaults
+           (limit 0.001, then fine-tuning with pow3) and with rcnav's settings (limit 1e-4,
+           no fine-tuning); both seeded, with their fixed-point step counts.
 
 Needs the Debian packages python3-mdp python3-sklearn python3-numpy python3-scipy
 (bash scripts/setup.sh --compare). Usage:
@@ -78,6 +80,22 @@ def matched(A, B):
     return C[r, c]
 
 
+def mdp_fastica(mdp, Z, g, **settings):
+    """Seeded MDP FastICA (symmetric). Returns (node, seconds, fixed-point steps); the steps are
+    counted from MDP's verbose log (its node keeps only the final convergence value)."""
+    import contextlib
+    import io
+    mdp.numx_rand.seed(0)  # MDP draws its initial guess from numpy's global generator
+    node = mdp.nodes.FastICANode(approach="symm", g=g, verbose=True, **settings)
+    log = io.StringIO()
+    with contextlib.redirect_stdout(log):
+        t0 = time.perf_counter()
+        node.train(Z)
+        node.stop_training()
+        seconds = time.perf_counter() - t0
+    return node, seconds, log.getvalue().count("Step no.")
+
+
 def run_rcnav(cmd):
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     m = re.search(r"fit ([0-9.]+) s", out)
@@ -138,15 +156,21 @@ def main():
     Z = S @ M.T
     np.save(os.path.join(a.work, "ica_in.npy"), Z)
     for fun, mdp_g, sk_fun in (("pow3", "pow3", "cube"), ("gauss", "gaus", "exp")):
-        node = mdp.nodes.FastICANode(approach="symm", g=mdp_g, verbose=False)
-        t0 = time.perf_counter()
-        node.train(Z)
-        node.stop_training()
-        res[f"ica_{fun}_mdp_s"] = time.perf_counter() - t0
+        # MDP's defaults (as the issue measured): stop at limit 0.001, then fine-tune with
+        # fine_g = pow3 (step size 0.01) - for g = gaus that is another nonlinearity.
+        node, res[f"ica_{fun}_mdp_s"], res[f"ica_{fun}_mdp_steps"] = mdp_fastica(mdp, Z, mdp_g)
         U_mdp = node.execute(Z)
+        # Equal settings: rcnav's and scikit-learn's tolerance 1e-4 on the same criterion
+        # (1 - min |diag(W W_old')|), no fine-tuning: one nonlinearity throughout.
+        _, res[f"ica_{fun}_mdp_equal_s"], res[f"ica_{fun}_mdp_equal_steps"] = mdp_fastica(
+            mdp, Z, mdp_g, fine_g=None, limit=1e-4)
         res[f"ica_{fun}_rcnav_s"], res[f"ica_{fun}_rcnav_line"] = run_rcnav(
             [a.rcnav, "ica", "--in", os.path.join(a.work, "ica_in.npy"), "--components", str(k),
              "--fun", fun, "--out", os.path.join(a.work, f"ica_{fun}.npy")])
+        m = re.search(r"iterations: ([0-9]+)", res[f"ica_{fun}_rcnav_line"])
+        res[f"ica_{fun}_rcnav_iterations"] = int(m.group(1)) if m else None
+        for other in ("mdp", "mdp_equal"):
+            res[f"ica_{fun}_speedup_vs_{other}"] = res[f"ica_{fun}_{other}_s"] / res[f"ica_{fun}_rcnav_s"]
         U_rc = np.load(os.path.join(a.work, f"ica_{fun}.npy"))
         res[f"ica_{fun}_rcnav_vs_sources_min"] = float(matched(U_rc, S).min())
         res[f"ica_{fun}_mdp_vs_sources_min"] = float(matched(U_mdp, S).min())
@@ -160,6 +184,7 @@ def main():
             res[f"ica_{fun}_sklearn_iterations"] = int(ica.n_iter_)
             res[f"ica_{fun}_sklearn_vs_sources_min"] = float(matched(U_sk, S).min())
             res[f"ica_{fun}_rcnav_vs_sklearn_min"] = float(matched(U_rc, U_sk).min())
+            res[f"ica_{fun}_speedup_vs_sklearn"] = res[f"ica_{fun}_sklearn_s"] / res[f"ica_{fun}_rcnav_s"]
 
     for key, v in res.items():
         print(f"{key}: {v:.6g}" if isinstance(v, float) else f"{key}: {v}")
