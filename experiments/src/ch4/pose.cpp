@@ -149,10 +149,12 @@ class PoseExperiment final : public Experiment {
       if (passes > 0) refined_runs.push_back(p.refined);
       forced.push_back(p.forced_nmse);
     }
-    add_nmse_rows(res, id_, "", thesis_runs, cfg,
-                  "our " + env_ + " map and explorer are re-creations; the thesis's pose normalisation and heading "
-                  "wrap-around are unspecified; trained by teacher forcing, the closed loop drifts (rows below: "
-                  "the same network with rcnav's closed-loop training passes)");
+    std::string why = "our " + env_ + " map and explorer are re-creations; the thesis's pose normalisation and "
+                      "heading wrap-around are unspecified";
+    if (passes > 0)
+      why += "; trained by teacher forcing, the closed loop drifts (rows below: the same network with rcnav's "
+             "closed-loop training passes)";
+    add_nmse_rows(res, id_, "", thesis_runs, cfg, why);
     res.rows.push_back(make_row(id_, "teacher-forced test NMSE (diagnostic, not in the thesis)", "NMSE",
                                 stat_of(forced), cfg, ""));
     if (passes > 0)
