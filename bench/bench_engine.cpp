@@ -1,5 +1,5 @@
 // Engine benchmarks: streaming readout training on a long series (memory must stay flat),
-// batched harvesting, and closed-loop steps. Results are in docs/engine.md.
+// batched harvesting, closed-loop steps and closed-loop training passes. Results are in docs/engine.md.
 //
 // BM_TrainStreaming runs first: its peak_rss_mb counter is the process high-water mark
 // (VmHWM) after training on T = 500,000 steps, n_r = 400, 8 inputs, 4 outputs; the states
@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "rcnav/engine/closed_loop_training.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/readout.hpp"
 #include "rcnav/kernels/random.hpp"
@@ -123,5 +124,35 @@ BENCHMARK(BM_ClosedLoopStep)
     ->Args({800, 2})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
+
+// Closed-loop training (engine::train_closed_loop) at ch4.pose.S4's size: 2,400 rows, 17
+// inputs, 3 fed-back outputs, a dense reservoir. Arguments: n_r, passes. A pass is 2,400 serial
+// steps plus the Gram update and a ridge solve.
+void BM_ClosedLoopTraining(benchmark::State& state) {
+  set_thread_count(1);
+  ReservoirSpec spec;
+  spec.size = state.range(0);
+  spec.reservoir_fraction = 1.0;
+  spec.feedback = true;
+  spec.feedback_fraction = 0.4;
+  spec.feedback_scaling = 0.4;
+  spec.noise_variance = 0.001;
+  spec.warmup = 50;
+  const MatrixXd U = uniform(2400, 17, 6), Y = uniform(2400, 3, 7);
+  for (auto _ : state) {
+    state.PauseTiming();
+    Esn esn = Esn::generate(spec, 17, 3);
+    TrainingSums sums = accumulate_training_sums(esn, std::span<const MatrixXd>(&U, 1), std::span<const MatrixXd>(&Y, 1));
+    esn.set_readout(solve_readout(esn, sums));
+    ClosedLoopOptions o;
+    o.passes = static_cast<int>(state.range(1));
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(train_closed_loop(esn, sums, U, Y, o).samples);
+  }
+  state.counters["s_per_pass"] = benchmark::Counter(static_cast<double>(state.range(1)),
+                                                     benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ClosedLoopTraining)->Args({400, 8})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
