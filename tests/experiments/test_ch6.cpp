@@ -124,6 +124,12 @@ TEST_CASE("ch6.path.S4 dreams a path and a map from the situated state", "[ch6]"
   check_rows(s);
   REQUIRE(row_named(s, "dreamed path: mean distance to the true path").n == 2);
   REQUIRE(row_named(s, "dreamed positions inside").unit == "%");
+  // A dream that moves at all has a positive length; one that runs away is far longer than the
+  // true path.
+  const auto& length = row_named(s, "dreamed path length");
+  REQUIRE(length.n == 2);
+  REQUIRE(length.rcnav_mean > 0.0);
+  REQUIRE(std::isfinite(length.rcnav_mean));
   REQUIRE(s.result.details["nodes"] == 20);
   REQUIRE(s.result.figures.size() == 2);
 }

@@ -56,7 +56,12 @@ class PathExperiment final : public Experiment {
     const MatrixXd true_world = d.world.bottomRows(split.test);
     const MatrixXd visited = d.world.topRows(split.train);
 
-    std::vector<double> aligned(n), nearest(n), inside(n), map_err(n), points(n);
+    std::vector<double> aligned(n), nearest(n), inside(n), map_err(n), points(n), travel(n);
+    // The true path's length over the free-run steps: a dream that stops (a fixed point near a
+    // visited place) scores well on the distances above, so its length is reported beside them.
+    double true_length = 0.0;
+    for (Index t = 1; t < split.test; ++t)
+      true_length += std::hypot(true_world(t, 0) - true_world(t - 1, 0), true_world(t, 1) - true_world(t - 1, 1));
     MatrixXd example_world;
     MapPoints example_map;
     ch4::for_each_reservoir(n, c.progress, [&](int r) {
@@ -76,7 +81,9 @@ class PathExperiment final : public Experiment {
       const MatrixXd world = world_poses(MatrixXd(out.rightCols(3)), map.width, map.height, cut);
       double sa = 0.0, sn = 0.0;
       Index in = 0;
+      double length = 0.0;
       for (Index t = 0; t < split.test; ++t) {
+        if (t > 0) length += std::hypot(world(t, 0) - world(t - 1, 0), world(t, 1) - world(t - 1, 1));
         sa += std::hypot(world(t, 0) - true_world(t, 0), world(t, 1) - true_world(t, 1));
         double best = std::numeric_limits<double>::infinity();
         for (Index v = 0; v < visited.rows(); ++v)
@@ -88,6 +95,7 @@ class PathExperiment final : public Experiment {
       aligned[rs] = sa / static_cast<double>(split.test);
       nearest[rs] = sn / static_cast<double>(split.test);
       inside[rs] = 100.0 * static_cast<double>(in) / static_cast<double>(split.test);
+      travel[rs] = true_length > 0.0 ? length / true_length : 0.0;
       const MapPoints pts = project_readings(world, MatrixXd(out.leftCols(n_s)), fan, max_reading);
       map_err[rs] = mean_wall_distance(pts, map);
       points[rs] = static_cast<double>(pts.size()) / static_cast<double>(split.test);
@@ -100,6 +108,8 @@ class PathExperiment final : public Experiment {
     res.rows.push_back(ch4::make_row(id(), "dreamed path: mean distance to the nearest visited training position",
                                      "d.u.", stat_of(nearest), cfg, ""));
     res.rows.push_back(ch4::make_row(id(), "dreamed positions inside the map bounds", "%", stat_of(inside), cfg, ""));
+    res.rows.push_back(ch4::make_row(id(), "dreamed path length / the true path's over the same steps", "ratio",
+                                     stat_of(travel), cfg, ""));
     res.rows.push_back(ch4::make_row(id(), "dreamed map: mean distance of its points to the true walls", "d.u.",
                                      stat_of(map_err), cfg, ""));
     res.rows.push_back(ch4::make_row(id(), "dreamed map: wall points per step", "points", stat_of(points), cfg, ""));
