@@ -12,7 +12,9 @@
 //
 // It stabilises rather than perfects: where teacher forcing already gives a stable loop it
 // can make the free run worse (tests/engine/test_runner.cpp's bouncing task with clean
-// inputs, 32 passes: 0.023 -> 0.17), so compare both, as ch4.pose.S4 reports them.
+// inputs, 32 passes: 0.023 -> 0.17), so compare both, as ch4.pose.S4 reports them. A model
+// without inputs (a pure generator) can collapse to a fixed point near the data's mean: the
+// ch6.path.S4 dream stopped moving after 8 passes (docs/ch6.md).
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/readout.hpp"
 
