@@ -3,6 +3,7 @@
 // the right shape and sane ranges; bad configs fail with clear errors.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
+#include "ch4/sinar_data.hpp"
 #include "experiment_runs.hpp"
 #include "ring_world.hpp"
 
@@ -161,7 +163,27 @@ TEST_CASE("ch4.kidnap.S6 reports the recovery after each teleport", "[ch4]") {
   REQUIRE(s.result.details["kidnaps_reservoir0"][0]["to"] == 3);
 }
 
+TEST_CASE("the navigator keeps capturing S6's targets, the explorer mostly wanders", "[ch4]") {
+  // Why ch4.loc.S6, S6mov, the kidnapping and ch7 record with the navigator: the thesis's
+  // controller "keeps on capturing targets indefinitely" (docs/ch4.md).
+  register_builtin_experiments();
+  const auto explorer = make_config(*find_experiment("ch4.loc.S6"), Protocol::Full, {"controller.kind=explorer"});
+  const auto navigator = make_config(*find_experiment("ch4.loc.S6"), Protocol::Full, {});
+  REQUIRE(ch4::controller_kind(navigator) == "navigator");
+  const auto geometry = ch4::load_geometry(navigator);
+  const auto by_navigator = ch4::record_run(navigator, geometry, 3, 30000);
+  const auto by_explorer = ch4::record_run(explorer, geometry, 3, 30000);
+  REQUIRE(by_navigator.captures() >= 8);
+  REQUIRE(by_navigator.captures() >= 2 * std::max<std::int64_t>(1, by_explorer.captures()));
+  // Same seed, same run: the navigator's recording is deterministic.
+  const auto again = ch4::record_run(navigator, geometry, 3, 30000);
+  REQUIRE(again.distance() == by_navigator.distance());
+}
+
 TEST_CASE("bad chapter 4 configs fail with clear errors", "[ch4]") {
+  REQUIRE_THROWS_WITH(run_tiny("ch4.loc.S6", {"controller.kind=wanderer"}), Catch::Contains("controller.kind"));
+  REQUIRE_THROWS_WITH(run_tiny("ch4.loc.S6", {"controller.navigator_noise_deg=-1"}),
+                      Catch::Contains("controller.navigator_noise_deg"));
   REQUIRE_THROWS_WITH(run_tiny("ch4.loc.S7", {"reservoir.size=0"}), Catch::Contains("size"));
   REQUIRE_THROWS_WITH(run_tiny("ch4.loc.S7", {"targets.relabel=sometimes"}), Catch::Contains("targets.relabel"));
   REQUIRE_THROWS_WITH(run_tiny("ch4.kidnap.S6", {"kidnap.to=[99,3]"}), Catch::Contains("location 99"));

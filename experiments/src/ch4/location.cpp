@@ -54,8 +54,9 @@ class LocationExperiment final : public Experiment {
     });
 
     ExperimentResult res;
-    const std::string why = "our " + env_ + " map (layout, location centres) and explorer are re-creations of "
-                            "figures the thesis does not publish";
+    const std::string why = "our " + env_ + " map (layout, location centres) and its data controller (rcnav's " +
+                            ch4::controller_kind(cfg) + ") are re-creations of figures and a controller the thesis " +
+                            "does not publish";
     auto add_rows = [&](const std::vector<ClassificationOutcome>& o, const std::string& tag, const std::string& key) {
       std::vector<double> train, test;
       for (const auto& x : o) train.push_back(x.train_cr), test.push_back(x.test_cr);

@@ -9,6 +9,7 @@
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/sims/events.hpp"
 #include "rcnav/sims/map.hpp"
+#include "rcnav/sims/sinar/navigator.hpp"
 
 namespace rcnav::experiments::ch4 {
 
@@ -44,6 +45,21 @@ ExplorerOptions explorer_from_config(const Config& config) {
   return o;
 }
 
+std::string controller_kind(const Config& config) {
+  const std::string kind = config.has("controller.kind") ? config.string("controller.kind") : "explorer";
+  if (kind != "explorer" && kind != "navigator")
+    throw InvalidArgument("controller.kind: \"" + kind + "\" is not one of explorer, navigator");
+  return kind;
+}
+
+sims::sinar::NavigatorOptions navigator_from_config(const Config& config) {
+  sims::sinar::NavigatorOptions o;
+  if (config.has("controller.navigator_noise_deg"))
+    o.noise_deg = config.number_in("controller.navigator_noise_deg", 0.0, 90.0);
+  o.validate();
+  return o;
+}
+
 sims::Recording record_run(const Config& config, const std::shared_ptr<const sims::WorldGeometry>& geometry,
                            std::uint64_t seed, std::int64_t steps, const StepHook& hook) {
   return record_run_with(robot_from_config(config), config, geometry, seed, steps, hook);
@@ -53,10 +69,17 @@ sims::Recording record_run_with(const sims::sinar::RobotOptions& robot_options, 
                                 const std::shared_ptr<const sims::WorldGeometry>& geometry,
                                 std::uint64_t seed, std::int64_t steps, const StepHook& hook) {
   if (steps < 1) throw InvalidArgument("data.steps: " + std::to_string(steps) + " must be >= 1");
-  auto controller_options = explorer_from_config(config);
-  controller_options.max_turn_deg = robot_options.max_turn_deg;
   sims::sinar::SinarSim sim(geometry, robot_options, seed);
-  ExplorerController controller(sim, controller_options);
+  std::unique_ptr<sims::Controller> teacher;
+  if (controller_kind(config) == "navigator") {
+    teacher = std::make_unique<sims::sinar::NavigatorController>(sim.world(), sim.body_radius(), sim.sensors(),
+                                                                 navigator_from_config(config));
+  } else {
+    auto controller_options = explorer_from_config(config);
+    controller_options.max_turn_deg = robot_options.max_turn_deg;
+    teacher = std::make_unique<ExplorerController>(sim, controller_options);
+  }
+  sims::Controller& controller = *teacher;
   controller.reset(derive_seed(seed, {7}));
   sims::EventTracker events(geometry->spec());
   sims::Recording rec(robot_options.sensors, robot_options.colour_sensors ? robot_options.sensors : 0);

@@ -7,6 +7,12 @@
 //   world.map                 "S6" (a map of sims/worlds) or a path to a map .toml file
 //   robot.sensors, robot.distance_noise, robot.radius, robot.speed, robot.turn_noise_deg
 //   controller.*              ExplorerOptions fields (explorer.hpp)
+// Optional:
+//   controller.kind           "explorer" (default) or "navigator": sims' shortest-path target
+//                             seeker (rcnav/sims/sinar/navigator.hpp), which drives to the one
+//                             visible target along shortest paths; its trajectories repeat
+//                             (a few routes between targets), the explorer's wander varies them
+//   controller.navigator_noise_deg  the navigator's turn noise (default NavigatorOptions's 2)
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -17,6 +23,7 @@
 #include "rcnav/experiments/config.hpp"
 #include "rcnav/kernels/types.hpp"
 #include "rcnav/sims/recording.hpp"
+#include "rcnav/sims/sinar/navigator.hpp"
 #include "rcnav/sims/sinar/robot.hpp"
 #include "rcnav/sims/world.hpp"
 
@@ -27,6 +34,8 @@ std::shared_ptr<const sims::WorldGeometry> load_geometry(const Config& config);
 
 sims::sinar::RobotOptions robot_from_config(const Config& config);
 ExplorerOptions explorer_from_config(const Config& config);
+std::string controller_kind(const Config& config);  // validated "explorer" or "navigator"
+sims::sinar::NavigatorOptions navigator_from_config(const Config& config);
 
 // Called at the start of step t (before sensing); may teleport the robot (kidnapping).
 using StepHook = std::function<void(std::int64_t step, sims::RobotSim& robot)>;

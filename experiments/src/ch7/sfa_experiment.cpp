@@ -1,5 +1,5 @@
 // ch7.sfa.S6 and ch7.sfa.S6dyn: unsupervised localisation by RC-SFA-ICA in the SINAR maze S6
-// (Sec. 7.4.1-7.4.2, Table 7.2 SINAR column, Table 7.3, Figs. 7.4-7.8). One recorded explorer
+// (Sec. 7.4.1-7.4.2, Table 7.2 SINAR column, Table 7.3, Figs. 7.4-7.8). One recorded controller
 // run per experiment (the thesis keeps the dataset and draws new random reservoirs); per
 // reservoir the pipeline of rc_sfa.hpp; the position error of the Bayesian decoder on the last
 // sixth of the data. ch7.sfa.S6dyn (S6 with 11 moving obstacles) also runs the static S6 with
@@ -245,8 +245,9 @@ class RcSfaExperiment final : public Experiment {
     const auto o = run_reservoirs(s, d, c, n, 0);
 
     ExperimentResult res;
-    const std::string why = "rcnav's S6 map, locations and explorer are re-creations of figures the thesis does "
-                            "not publish; the decoder's grid and activation-to-probability rule are rcnav's";
+    const std::string why = "rcnav's S6 map, locations and data controller (" + ch4::controller_kind(cfg) +
+                            ") are re-creations of figures and a controller the thesis does not publish; the " +
+                            "decoder's grid and activation-to-probability rule are rcnav's";
     auto row = ch4::make_row(id_, "test position error (ICA units, Bayesian decoding)", "d.u.",
                              stat_over(o, [](const auto& x) { return x.ica_error; }), cfg, "thesis.test_error");
     ch4::note_if_notable(row, why);
