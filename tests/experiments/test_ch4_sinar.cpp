@@ -58,7 +58,7 @@ void check_rows(const RunSummary& s) {
 
 TEST_CASE("every chapter 4 SINAR experiment is registered with its config", "[ch4]") {
   register_builtin_experiments();
-  for (const char* id : {"ch4.event.sinar", "ch4.event.epuck", "ch4.resample-vs-size", "ch4.pose.S4", "ch4.pose.S5", "ch4.loc.S6",
+  for (const char* id : {"ch4.event.sinar", "ch4.event.epuck", "ch4.event.epuck.dtsweep", "ch4.resample-vs-size", "ch4.pose.S4", "ch4.pose.S5", "ch4.loc.S6",
                          "ch4.loc.S6mov", "ch4.loc.S7", "ch4.kidnap.S6"}) {
     INFO(id);
     const auto e = find_experiment(id);
@@ -114,6 +114,23 @@ TEST_CASE("ch4.resample-vs-size gives one row per grid point and the plot", "[ch
   REQUIRE(s.result.rows.size() == 4);
   REQUIRE_FALSE(s.result.claims.empty());
   REQUIRE(s.result.details["grid"].size() == 4);
+}
+
+TEST_CASE("ch4.event.epuck.dtsweep runs the Fig. 4.5 grid in E1 and reports the best d_t beside the thesis's",
+          "[ch4][epuck]") {
+  const std::vector<std::string> o = {"data.steps=9000", "reservoir.warmup=10", "protocol.reservoirs=2",
+                                      "protocol.folds=3", "grid.downsample=[5,15]", "grid.size=[10,30]"};
+  const auto s = rcnav::test::run_with("ch4.event.epuck.dtsweep", o, fresh_dir("ch4.event.epuck.dtsweep"));
+  check_rows(s);
+  REQUIRE(s.result.rows.size() == 5);  // 4 grid points + the best d_t
+  const auto& best = row_named(s, "best d_t (n_r = 30)");
+  REQUIRE(best.thesis.value() == Approx(15.0));
+  const double b = best.rcnav_mean;
+  REQUIRE((b == 5.0 || b == 15.0));
+  REQUIRE(s.result.details["best_downsample_largest_reservoir"] == static_cast<int>(b));
+  // The claims on reservoir size; no d_t beyond 30 in this grid, so no deterioration claim.
+  REQUIRE(s.result.claims.size() == 2);
+  REQUIRE(s.result.figures.at(0).file == "fig4_5_dtsweep_epuck.svg");
 }
 
 TEST_CASE("ch4.pose.S4 regresses the pose with output feedback", "[ch4]") {

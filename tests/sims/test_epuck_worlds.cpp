@@ -49,6 +49,20 @@ TEST_CASE("E1: a corridor with a decision point in the middle and four events", 
   const Box e2 = w.map().events[1].shape.bounds(), e3 = w.map().events[2].shape.bounds();
   CHECK(e2.lo.x - mid.at.x == mid.at.x - e3.hi.x);
   check_room_for(w, Variant::Epuck1);
+  // What the 5 cm sensors see (noise off): along the base both walls are in range, and the
+  // inner wall's bump marks the middle, on the left heading east (ps5, +90 degrees).
+  EpuckOptions o;
+  o.model = epuck_model(Variant::Epuck1);
+  o.model.ir.noise_std = o.model.ir.noise_rel = 0.0;
+  o.dynamics = Dynamics::Kinematic;
+  const PathNode& before = g.nodes[static_cast<std::size_t>(g.index(4))];
+  EpuckSim at_base(w.geometry, o, 1, {(before.at.x + mid.at.x) / 2, mid.at.y, 0});
+  const auto base = at_base.sense().distance;
+  CHECK(base[2] < 1.0);  // ps2, -90 degrees: the outer wall
+  CHECK(base[5] < 1.0);  // ps5, +90 degrees: the inner wall
+  const double inner_wall = base[5];
+  EpuckSim at_mid(w.geometry, o, 1, {mid.at.x, mid.at.y, 0});
+  CHECK(at_mid.sense().distance[5] < inner_wall - 0.1);
 }
 
 TEST_CASE("E2: four rooms and 30 labelled points joined by paths", "[epuck][worlds]") {

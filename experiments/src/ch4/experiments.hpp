@@ -9,6 +9,7 @@ namespace rcnav::experiments::ch4 {
 std::shared_ptr<const Experiment> make_event_sinar();        // ch4.event.sinar
 std::shared_ptr<const Experiment> make_event_epuck();        // ch4.event.epuck
 std::shared_ptr<const Experiment> make_resample_vs_size();   // ch4.resample-vs-size
+std::shared_ptr<const Experiment> make_event_epuck_dtsweep();  // ch4.event.epuck.dtsweep
 std::shared_ptr<const Experiment> make_pose_s4();            // ch4.pose.S4
 std::shared_ptr<const Experiment> make_pose_s5();            // ch4.pose.S5
 std::shared_ptr<const Experiment> make_location_s6();        // ch4.loc.S6

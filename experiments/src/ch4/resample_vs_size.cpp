@@ -1,7 +1,9 @@
-// ch4.resample-vs-size: test CR of the SINAR event task (ch4.event.sinar) against the
-// downsampling rate d_t and the reservoir size n_r, the grid of Fig. 4.5 run on S3 while the
-// e-puck world E1 does not exist. One dataset for the whole grid; reservoir r of size n uses
-// the same seed at every d_t, so curves compare the same random reservoirs.
+// The grid of Fig. 4.5: test CR of an event task against the downsampling rate d_t and the
+// reservoir size n_r. ch4.event.epuck.dtsweep runs it on the thesis's task (the e-puck in E1,
+// ch4.event.epuck); ch4.resample-vs-size on the SINAR event task of ch4.event.sinar (S3), the
+// stand-in of the sessions before E1 existed, kept as a second world. One dataset for the
+// whole grid; reservoir r of size n uses the same seed at every d_t, so curves compare the
+// same random reservoirs.
 #include <algorithm>
 #include <cmath>
 
@@ -19,13 +21,16 @@
 namespace rcnav::experiments::ch4 {
 namespace {
 
+struct GridLabels {
+  std::string id, measures, title, figure, caption;
+};
+
 class ResampleVsSize final : public Experiment {
  public:
-  std::string id() const override { return "ch4.resample-vs-size"; }
+  explicit ResampleVsSize(GridLabels labels) : l_(std::move(labels)) {}
+  std::string id() const override { return l_.id; }
   int chapter() const override { return 4; }
-  std::string measures() const override {
-    return "d_t vs reservoir size grid on the SINAR event task (Fig. 4.5 stand-in)";
-  }
+  std::string measures() const override { return l_.measures; }
   std::string default_config() const override { return std::string(embedded_config(id())); }
 
   ExperimentResult run(const RunContext& c) const override {
@@ -59,7 +64,7 @@ class ResampleVsSize final : public Experiment {
     });
 
     ExperimentResult res;
-    SvgPlot plot("Fig. 4.5 (S3 stand-in): test CR vs downsampling", "d_t", "test CR (%)");
+    SvgPlot plot(l_.title, "d_t", "test CR (%)");
     nlohmann::json grid = nlohmann::json::array();
     std::vector<std::vector<double>> mean(ns, std::vector<double>(nd, NAN));
     for (std::size_t si = 0; si < ns; ++si) {
@@ -76,10 +81,10 @@ class ResampleVsSize final : public Experiment {
       }
       plot.add(std::move(s));
     }
-    plot.save((c.out_dir / "fig4_5_resample_vs_size.svg").string());
-    res.figures.push_back({"fig4_5_resample_vs_size.svg", "Fig. 4.5 stand-in: mean test CR vs d_t per n_r (S3 events)"});
+    plot.save((c.out_dir / l_.figure).string());
+    res.figures.push_back({l_.figure, l_.caption});
 
-    // Claims of Sec. 4.3.3 (made there for the e-puck; checked here on the SINAR task).
+    // Claims of Sec. 4.3.3 (made there for the e-puck task; checked on both worlds).
     auto avg = [&](std::size_t si) {
       double s = 0;
       for (double v : mean[si]) s += v;
@@ -97,13 +102,40 @@ class ResampleVsSize final : public Experiment {
       res.claims.push_back({"performance deteriorates for d_t beyond 30", row[dmax] < row[best],
                             fmt::format("n_r = {}: best {:.1f} % at d_t = {}, {:.1f} % at d_t = {}", sizes[large],
                                         row[best], dts[best], row[dmax], dts[dmax])});
+    // "bigger reservoirs (with more neurons) have more memory (while require less resampling)"
+    auto best_dt = [&](std::size_t si) {
+      return dts[static_cast<std::size_t>(std::max_element(mean[si].begin(), mean[si].end()) - mean[si].begin())];
+    };
+    if (large != small)
+      res.claims.push_back({"larger reservoirs need less resampling (best d_t of the largest n_r <= of the smallest)",
+                            best_dt(large) <= best_dt(small),
+                            fmt::format("best d_t: {} at n_r = {}, {} at n_r = {}", best_dt(large), sizes[large],
+                                        best_dt(small), sizes[small])});
+    if (cfg.has("thesis.best_downsample"))
+      res.rows.push_back(make_row(id(), fmt::format("best d_t (n_r = {})", sizes[large]), "steps",
+                                  stat_of({static_cast<double>(dts[best])}), cfg, "thesis.best_downsample"));
     res.details = {{"grid", grid}, {"best_downsample_largest_reservoir", dts[best]}, {"steps", ed.steps}};
     return res;
   }
+
+ private:
+  GridLabels l_;
 };
 
 }  // namespace
 
-std::shared_ptr<const Experiment> make_resample_vs_size() { return std::make_shared<ResampleVsSize>(); }
+std::shared_ptr<const Experiment> make_resample_vs_size() {
+  return std::make_shared<ResampleVsSize>(
+      GridLabels{"ch4.resample-vs-size", "d_t vs reservoir size grid on the SINAR event task (Fig. 4.5 on S3)",
+                 "Fig. 4.5 on the SINAR event task (S3): test CR vs downsampling", "fig4_5_resample_vs_size.svg",
+                 "Fig. 4.5 on S3: mean test CR vs d_t per n_r (SINAR events)"});
+}
+
+std::shared_ptr<const Experiment> make_event_epuck_dtsweep() {
+  return std::make_shared<ResampleVsSize>(
+      GridLabels{"ch4.event.epuck.dtsweep", "test CR vs downsampling d_t and n_r (Fig. 4.5)",
+                 "Fig. 4.5: test CR vs downsampling (e-puck, E1)", "fig4_5_dtsweep_epuck.svg",
+                 "Fig. 4.5: mean test CR vs d_t per n_r (e-puck events in E1)"});
+}
 
 }  // namespace rcnav::experiments::ch4

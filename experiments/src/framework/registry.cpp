@@ -20,7 +20,7 @@ const std::vector<CatalogueEntry>& catalogue() {
       {"ch4.event.sinar", 4, "event detection in S3: CR and per-event TP (Table 4.3)"},
       {"ch4.event.epuck", 4, "event detection in E1 with the e-puck (Table 4.3)"},
       {"ch4.event.epuck.dtsweep", 4, "test CR vs downsampling d_t and n_r (Fig. 4.5)"},
-      {"ch4.resample-vs-size", 4, "d_t vs reservoir size grid on the SINAR event task (Fig. 4.5 stand-in)"},
+      {"ch4.resample-vs-size", 4, "d_t vs reservoir size grid on the SINAR event task (Fig. 4.5 on S3)"},
       {"ch4.pose.S4", 4, "pose (x, y, heading) regression with output feedback in S4 (NMSE)"},
       {"ch4.pose.S5", 4, "pose regression in S5 (NMSE)"},
       {"ch4.loc.S6", 4, "location detection, 64 locations in S6, with/without leak (Table 4.7)"},
