@@ -59,7 +59,7 @@ void check_rows(const RunSummary& s) {
 TEST_CASE("every chapter 4 SINAR experiment is registered with its config", "[ch4]") {
   register_builtin_experiments();
   for (const char* id : {"ch4.event.sinar", "ch4.event.epuck", "ch4.event.epuck.dtsweep", "ch4.resample-vs-size", "ch4.pose.S4", "ch4.pose.S5", "ch4.loc.S6",
-                         "ch4.loc.S6mov", "ch4.loc.S7", "ch4.kidnap.S6"}) {
+                         "ch4.loc.S6mov", "ch4.loc.S7", "ch4.loc.noact", "ch4.kidnap.S6"}) {
     INFO(id);
     const auto e = find_experiment(id);
     REQUIRE(e != nullptr);
@@ -168,6 +168,26 @@ TEST_CASE("ch4.loc.S6 compares leak and no leak with a claim", "[ch4]") {
   // The ring's 8 locations are easy: far above the 12.5 % of guessing.
   REQUIRE(row_named(s, "test CR (leak yes").rcnav_mean > 30.0);
   REQUIRE(s.result.details["locations"] == 8);
+  // The cross-validated row equals the leak rows of a run that cross-validates everything.
+  const auto& cv = row_named(s, "test CR over all 4 blocks");
+  REQUIRE(cv.n == 2);
+  const auto all = run_tiny("ch4.loc.S6", {"data.steps=12000", "reservoir.downsample=10", "protocol.folds=4",
+                                           "protocol.cross_validate=true"});
+  REQUIRE(row_named(all, "test CR (leak yes").rcnav_mean == Approx(cv.rcnav_mean).epsilon(1e-12));
+  for (const auto& r : all.result.rows) REQUIRE(r.metric.rfind("test CR over all", 0) != 0);  // no duplicate row
+}
+
+TEST_CASE("ch4.loc.noact runs the detector with and without the actuator input", "[ch4]") {
+  const auto s = run_tiny("ch4.loc.noact", {"data.steps=12000", "reservoir.downsample=10", "protocol.folds=4"});
+  check_rows(s);
+  REQUIRE(s.result.rows.size() == 4);
+  const auto& with = row_named(s, "test CR (sensors + actuator, n_i = 18");
+  const auto& without = row_named(s, "test CR (sensors only, n_i = 17");
+  REQUIRE(with.thesis.value() == Approx(90.7));
+  REQUIRE_FALSE(without.thesis.has_value());  // the thesis gives no number, only "similar"
+  REQUIRE(without.rcnav_mean > 30.0);          // far above the ring's 12.5 % of guessing
+  REQUIRE(s.result.claims.size() == 1);
+  REQUIRE(s.result.claims[0].passed == (std::fabs(with.rcnav_mean - without.rcnav_mean) <= 5.0));
 }
 
 TEST_CASE("ch4.kidnap.S6 reports the recovery after each teleport", "[ch4]") {

@@ -4,6 +4,7 @@
 // are run once with leak alpha = 1 ("no": resampling only) and once with the configured leak.
 // Split (unspecified in the thesis): contiguous k blocks, the last one held out for testing
 // (protocol.cross_validate = true scores every block instead).
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -71,6 +72,24 @@ class LocationExperiment final : public Experiment {
     };
     const Stat no = add_rows(plain, "leak no", "noleak");
     const Stat yes = add_rows(leak, fmt::format("leak yes(1), alpha = {}", leak_spec.leak), "leak");
+    // The held-out block is one stretch of one recording, and which part of the maze it covers
+    // moves the test CR far more than the reservoirs do (docs/ch4.md: 61-90 % over recording
+    // seeds in S6). The first protocol.cv_reservoirs reservoirs are also scored on every block.
+    const int cv_n = static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n));
+    if (cv_n > 0 && first_fold > 0) {
+      std::vector<double> cv(static_cast<std::size_t>(cv_n));
+      for_each_reservoir(cv_n, nullptr, [&](int r) {
+        auto spec = leak_spec;
+        spec.seed = reservoir_seed(c.seed, r);
+        cv[static_cast<std::size_t>(r)] = run_classification(spec, data, folds, 0).test_cr;
+      });
+      auto row = make_row(id_,
+                          fmt::format("test CR over all {} blocks (cross-validated, leak {}, first {} reservoirs)", folds,
+                                      leak_spec.leak, cv_n),
+                          "%", stat_of(cv), cfg, "thesis.test_cr_leak", "thesis.test_std_leak");
+      note_if_notable(row, why);
+      res.rows.push_back(row);
+    }
     auto single = make_row(id_, fmt::format("single-run test CR (Fig. 4.12, leak {})", leak_spec.leak), "%",
                            {leak[0].test_cr, NAN, 1}, cfg, "thesis.single_run_cr");
     note_if_notable(single, why);
