@@ -56,4 +56,18 @@ std::vector<int> true_labels(const MatrixXd& eval, const std::vector<int>& label
   return predicted_labels(eval.middleRows(begin, end - begin), labels);
 }
 
+Stat add_cr_rows(ExperimentResult& res, const std::string& experiment, const std::vector<ClassificationOutcome>& outcomes,
+                 const std::string& tag, const Config& config, const std::string& key, const std::string& why) {
+  std::vector<double> train, test;
+  for (const auto& o : outcomes) train.push_back(o.train_cr), test.push_back(o.test_cr);
+  const auto thesis = [&](const char* field) { return key.empty() ? std::string() : "thesis." + std::string(field) + key; };
+  auto row = make_row(experiment, "train CR (" + tag + ")", "%", stat_of(train), config, thesis("train_cr_"));
+  note_if_notable(row, why);
+  res.rows.push_back(row);
+  row = make_row(experiment, "test CR (" + tag + ")", "%", stat_of(test), config, thesis("test_cr_"), thesis("test_std_"));
+  note_if_notable(row, why);
+  res.rows.push_back(row);
+  return stat_of(test);
+}
+
 }  // namespace rcnav::experiments::ch4

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "ch4/ch4_common.hpp"
 #include "ch4/readout_fit.hpp"
 #include "rcnav/engine/reservoir_spec.hpp"
 #include "rcnav/kernels/types.hpp"
@@ -39,5 +40,12 @@ ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, cons
 std::vector<int> predicted_labels(const MatrixXd& outputs, const std::vector<int>& labels);
 // True label value per step of a row range of the eval targets.
 std::vector<int> true_labels(const MatrixXd& eval, const std::vector<int>& labels, Index begin, Index end);
+
+// Appends the rows "train CR (<tag>)" and "test CR (<tag>)" (means over `outcomes`, one per
+// reservoir) to `res`, each noted with `why` where it differs notably from the thesis value of
+// thesis.train_cr_<key>, thesis.test_cr_<key> +- thesis.test_std_<key> (no key: no thesis
+// value). Returns the test CR statistic.
+Stat add_cr_rows(ExperimentResult& res, const std::string& experiment, const std::vector<ClassificationOutcome>& outcomes,
+                 const std::string& tag, const Config& config, const std::string& key, const std::string& why);
 
 }  // namespace rcnav::experiments::ch4

@@ -45,44 +45,34 @@ class LocationExperiment final : public Experiment {
         make_class_data(sensor_inputs(rec, cfg.boolean("data.turn_input"), robot_from_config(cfg).max_turn_deg),
                         class_indices(rec.location(), labels), labels, parse_relabel(cfg.string("targets.relabel")));
 
+    // The held-out block is one stretch of one recording, and which part of the maze it covers
+    // moves the test CR far more than the reservoirs do (docs/ch4.md: 61-90 % over recording
+    // seeds in S6). The leak runs of the first protocol.cv_reservoirs reservoirs are therefore
+    // scored on every block, their held-out result taken from the last one.
+    const int cv_n =
+        first_fold > 0 ? static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n)) : 0;
+    std::vector<double> cv(static_cast<std::size_t>(cv_n));
     std::vector<ClassificationOutcome> leak(static_cast<std::size_t>(n)), plain(static_cast<std::size_t>(n));
     for_each_reservoir(2 * n, c.progress, [&](int task) {
       const int r = task / 2;
-      auto spec = task % 2 == 0 ? plain_spec : leak_spec;
+      const bool with_leak = task % 2 == 1, all_blocks = with_leak && r < cv_n;
+      auto spec = with_leak ? leak_spec : plain_spec;
       spec.seed = reservoir_seed(c.seed, r);
-      auto& slot = task % 2 == 0 ? plain : leak;
-      slot[static_cast<std::size_t>(r)] = run_classification(spec, data, folds, first_fold);
+      auto o = run_classification(spec, data, folds, all_blocks ? 0 : first_fold);
+      if (all_blocks) {
+        cv[static_cast<std::size_t>(r)] = o.test_cr;
+        o = last_fold_only(std::move(o));
+      }
+      (with_leak ? leak : plain)[static_cast<std::size_t>(r)] = std::move(o);
     });
 
     ExperimentResult res;
     const std::string why = "our " + env_ + " map (layout, location centres) and its data controller (rcnav's " +
                             ch4::controller_kind(cfg) + ") are re-creations of figures and a controller the thesis " +
                             "does not publish";
-    auto add_rows = [&](const std::vector<ClassificationOutcome>& o, const std::string& tag, const std::string& key) {
-      std::vector<double> train, test;
-      for (const auto& x : o) train.push_back(x.train_cr), test.push_back(x.test_cr);
-      auto row = make_row(id_, "train CR (" + tag + ")", "%", stat_of(train), cfg, "thesis.train_cr_" + key);
-      note_if_notable(row, why);
-      res.rows.push_back(row);
-      row = make_row(id_, "test CR (" + tag + ")", "%", stat_of(test), cfg, "thesis.test_cr_" + key,
-                     "thesis.test_std_" + key);
-      note_if_notable(row, why);
-      res.rows.push_back(row);
-      return stat_of(test);
-    };
-    const Stat no = add_rows(plain, "leak no", "noleak");
-    const Stat yes = add_rows(leak, fmt::format("leak yes(1), alpha = {}", leak_spec.leak), "leak");
-    // The held-out block is one stretch of one recording, and which part of the maze it covers
-    // moves the test CR far more than the reservoirs do (docs/ch4.md: 61-90 % over recording
-    // seeds in S6). The first protocol.cv_reservoirs reservoirs are also scored on every block.
-    const int cv_n = static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n));
-    if (cv_n > 0 && first_fold > 0) {
-      std::vector<double> cv(static_cast<std::size_t>(cv_n));
-      for_each_reservoir(cv_n, nullptr, [&](int r) {
-        auto spec = leak_spec;
-        spec.seed = reservoir_seed(c.seed, r);
-        cv[static_cast<std::size_t>(r)] = run_classification(spec, data, folds, 0).test_cr;
-      });
+    const Stat no = add_cr_rows(res, id_, plain, "leak no", cfg, "noleak", why);
+    const Stat yes = add_cr_rows(res, id_, leak, fmt::format("leak yes(1), alpha = {}", leak_spec.leak), cfg, "leak", why);
+    if (cv_n > 0) {
       auto row = make_row(id_,
                           fmt::format("test CR over all {} blocks (cross-validated, leak {}, first {} reservoirs)", folds,
                                       leak_spec.leak, cv_n),

@@ -58,20 +58,10 @@ class NoActuatorAblation final : public Experiment {
     ExperimentResult res;
     const std::string why = "our map and data controller are re-creations of figures and a controller the thesis "
                             "does not publish";
-    auto add_rows = [&](const std::vector<ClassificationOutcome>& o, const std::string& tag, const std::string& key) {
-      std::vector<double> train, test;
-      for (const auto& x : o) train.push_back(x.train_cr), test.push_back(x.test_cr);
-      auto row = make_row(id(), "train CR (" + tag + ")", "%", stat_of(train), cfg, key.empty() ? "" : "thesis.train_cr_" + key);
-      note_if_notable(row, why);
-      res.rows.push_back(row);
-      row = make_row(id(), "test CR (" + tag + ")", "%", stat_of(test), cfg, key.empty() ? "" : "thesis.test_cr_" + key,
-                     key.empty() ? "" : "thesis.test_std_" + key);
-      note_if_notable(row, why);
-      res.rows.push_back(row);
-      return stat_of(test);
-    };
-    const Stat yes = add_rows(a, fmt::format("sensors + actuator, n_i = {}, alpha = {}", with.inputs.cols(), spec0.leak), "leak");
-    const Stat no = add_rows(b, fmt::format("sensors only, n_i = {}, alpha = {}", without.inputs.cols(), spec0.leak), "");
+    const Stat yes = add_cr_rows(res, id(), a, fmt::format("sensors + actuator, n_i = {}, alpha = {}", with.inputs.cols(), spec0.leak),
+                                 cfg, "leak", why);
+    const Stat no = add_cr_rows(res, id(), b, fmt::format("sensors only, n_i = {}, alpha = {}", without.inputs.cols(), spec0.leak),
+                                cfg, "", why);
     res.claims.push_back({fmt::format("removing the actuator input gives similar performance (test CR within {:g} points)",
                                       kSimilarPoints),
                           std::fabs(yes.mean - no.mean) <= kSimilarPoints,

@@ -132,4 +132,14 @@ ClassificationOutcome classify_folds(const engine::Esn& esn, const StateSeries& 
   return out;
 }
 
+ClassificationOutcome last_fold_only(ClassificationOutcome all) {
+  if (all.folds.empty()) throw InvalidArgument("last_fold_only: the outcome has no fold");
+  FoldScore last = std::move(all.folds.back());
+  all.train_cr = last.train_cr;
+  all.test_cr = last.test_cr;
+  all.test_tp = last.test_tp;
+  all.folds = {std::move(last)};
+  return all;  // last_outputs and last_readout already belong to the last fold
+}
+
 }  // namespace rcnav::experiments::ch4

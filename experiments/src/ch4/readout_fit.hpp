@@ -60,4 +60,8 @@ struct ClassificationOutcome {
 ClassificationOutcome classify_folds(const engine::Esn& esn, const StateSeries& s, const MatrixXd& targets_rr,
                                      const MatrixXd& eval, int folds, int first_fold);
 
+// The outcome of the last fold alone, as classify_folds(..., first_fold = folds - 1) gives it:
+// a cross-validated outcome also holds the train-then-test split's result.
+ClassificationOutcome last_fold_only(ClassificationOutcome all);
+
 }  // namespace rcnav::experiments::ch4

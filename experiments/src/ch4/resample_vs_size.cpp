@@ -97,15 +97,16 @@ class ResampleVsSize final : public Experiment {
                                       avg(small))});
     const std::size_t dmax = static_cast<std::size_t>(std::max_element(dts.begin(), dts.end()) - dts.begin());
     const auto& row = mean[large];
-    const std::size_t best = static_cast<std::size_t>(std::max_element(row.begin(), row.end()) - row.begin());
+    auto best_index = [&](std::size_t si) {
+      return static_cast<std::size_t>(std::max_element(mean[si].begin(), mean[si].end()) - mean[si].begin());
+    };
+    const std::size_t best = best_index(large);
     if (dts[dmax] > 30)
       res.claims.push_back({"performance deteriorates for d_t beyond 30", row[dmax] < row[best],
                             fmt::format("n_r = {}: best {:.1f} % at d_t = {}, {:.1f} % at d_t = {}", sizes[large],
                                         row[best], dts[best], row[dmax], dts[dmax])});
     // "bigger reservoirs (with more neurons) have more memory (while require less resampling)"
-    auto best_dt = [&](std::size_t si) {
-      return dts[static_cast<std::size_t>(std::max_element(mean[si].begin(), mean[si].end()) - mean[si].begin())];
-    };
+    auto best_dt = [&](std::size_t si) { return dts[best_index(si)]; };
     if (large != small)
       res.claims.push_back({"larger reservoirs need less resampling (best d_t of the largest n_r <= of the smallest)",
                             best_dt(large) <= best_dt(small),
