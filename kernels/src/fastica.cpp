@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "detail/column_sums.hpp"
 #include "detail/eigen_serial_scope.hpp"
 #include "detail/fastica_passes.hpp"
 #include "detail/huge_pages.hpp"
@@ -66,7 +67,8 @@ Whitening whiten(const Eigen::Ref<const MatrixXd>& X, Index k, double cutoff) {
   const double cheap = static_cast<double>(T) * static_cast<double>(n);
   const MatrixXd sums = detail::grouped_sum(
       T, MatrixXd::Zero(1, n), cheap, [&](Index r0, Index rows, MatrixXd& acc, RowMatrix&) {
-        acc += X.middleRows(r0, rows).colwise().sum();
+        auto row = acc.row(0);
+        detail::add_column_sums(X.middleRows(r0, rows), row);
       });
   w.mean = sums.row(0).transpose() / static_cast<double>(T);
   const MatrixXd C = detail::grouped_sum(

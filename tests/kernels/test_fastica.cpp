@@ -150,6 +150,31 @@ TEST_CASE("FastICA: same seed same result, any thread count; seeds differ", "[fa
   }
 }
 
+TEST_CASE("FastICA depends on the values only, not on where they lie in memory", "[fastica]") {
+  // The same rows as a block at an odd row offset of a larger matrix (unaligned columns with
+  // an outer stride) and as a compact copy: bit-identical models. (Eigen's own column sums
+  // round by address; a 1e-16 difference can send deflation to another local solution.)
+  Rng rng(5);
+  MatrixXd S(3000, 4), A(4, 4);
+  for (Index j = 0; j < 4; ++j)
+    for (Index t = 0; t < 3000; ++t) S(t, j) = j % 2 == 1 ? rng.uniform(-1.0, 1.0) : rng.normal() * rng.normal();
+  for (Index i = 0; i < 4; ++i)
+    for (Index j = 0; j < 4; ++j) A(i, j) = rng.normal();
+  const MatrixXd big = S * A.transpose();
+  const MatrixXd compact = big.middleRows(3, 2990);
+  for (auto dec : {IcaDecorrelation::symmetric, IcaDecorrelation::deflation}) {
+    FastIcaOptions o;
+    o.components = 4;
+    o.decorrelation = dec;
+    o.seed = 3;
+    const FastIcaModel a = fit_fastica(big.middleRows(3, 2990), o);
+    const FastIcaModel b = fit_fastica(compact, o);
+    REQUIRE(a.mean() == b.mean());
+    REQUIRE(a.unmixing() == b.unmixing());
+    REQUIRE(a.iterations() == b.iterations());
+  }
+}
+
 TEST_CASE("FastICA reports non-convergence instead of failing", "[fastica]") {
   const MatrixXd X = mix(sources(2000, 10), 4, 11);
   FastIcaOptions o;
