@@ -129,6 +129,7 @@ void SfaAccumulator::add(const Eigen::Ref<const MatrixXd>& block) {
                                                 " is not finite"));
   }
   if (samples_ == 0) shift_ = block.row(0).transpose();
+  if (!segment_open_) ++segments_, segment_open_ = true;
   // The chunk buffer grows to kSfaChunkRows only when that many rows come: fresh pages cost a
   // fault each, and two full-size buffers (40 MB at n = 317) were most of a 3,000-row fit.
   if (const Index need = std::min(kSfaChunkRows, pending_rows_ + block.rows()); pending_.rows() < need) {
@@ -150,12 +151,23 @@ void SfaAccumulator::add(const Eigen::Ref<const MatrixXd>& block) {
   samples_ += block.rows();
 }
 
+void SfaAccumulator::start_segment() {
+  if (!segment_open_) return;
+  fold(sums_, pending_, pending_rows_, diff_);
+  pending_rows_ = 0;
+  sums_.has_last = false;
+  segment_open_ = false;
+}
+
+Index SfaAccumulator::differences() const noexcept { return samples_ - segments_; }
+
 SfaModel SfaAccumulator::fit(const SfaOptions& options) const {
   options.validate();
-  const Index n = features_, T = samples_;
-  if (T < 2)
-    throw InvalidArgument(detail::message("SfaAccumulator::fit: ", T,
-                                          " samples; SFA needs at least 2 (one difference)"));
+  const Index n = features_, T = samples_, n_diff = differences();
+  if (n_diff < 1)
+    throw InvalidArgument(detail::message("SfaAccumulator::fit: ", T, " samples in ", segments_,
+                                          " segments; SFA needs at least one difference (a segment "
+                                          "of 2 samples)"));
   if (options.out_dim > n)
     throw InvalidArgument(detail::message("SfaOptions: out_dim = ", options.out_dim,
                                           " exceeds the ", n, " input dimensions"));
@@ -167,7 +179,7 @@ SfaModel SfaAccumulator::fit(const SfaOptions& options) const {
   const double inv_T = 1.0 / static_cast<double>(T);
   const VectorXd m = sums.sum * inv_T;  // mean of the shifted rows
   MatrixXd B = sums.xx.xtx() * inv_T - m * m.transpose();
-  MatrixXd A = sums.dd.xtx() / static_cast<double>(T - 1);
+  MatrixXd A = sums.dd.xtx() / static_cast<double>(n_diff);
 
   // Standardise (thesis: zero mean, unit variance per input). Constant inputs keep scale 1.
   VectorXd scale(n);

@@ -144,6 +144,58 @@ TEST_CASE("SFA sums do not depend on block sizes nor on the thread count", "[sfa
   REQUIRE(blocks.mean() == one.mean());
 }
 
+TEST_CASE("SFA over segments takes no difference across a segment break", "[sfa]") {
+  // Two pieces of one series with the middle cut out (as a cross-validation fold leaves it).
+  const MatrixXd X = mixture(sources(9500, 5, 45), 46);
+  const auto first = X.topRows(3000), second = X.bottomRows(4000);
+  // Independent construction: B over the 7,000 rows, A over the 2,999 + 3,999 differences
+  // inside the pieces, then Eigen's generalised solver.
+  MatrixXd both(7000, 5);
+  both << first, second;
+  const VectorXd mu = both.colwise().mean().transpose();
+  MatrixXd Xs = both.rowwise() - mu.transpose();
+  const VectorXd sd = (Xs.colwise().squaredNorm() / 7000.0).cwiseSqrt().transpose();
+  Xs = Xs * sd.cwiseInverse().asDiagonal();
+  MatrixXd D(6998, 5);
+  D << Xs.block(1, 0, 2999, 5) - Xs.topRows(2999), Xs.bottomRows(3999) - Xs.block(3000, 0, 3999, 5);
+  const MatrixXd A = D.transpose() * D / 6998.0, B = Xs.transpose() * Xs / 7000.0;
+  Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXd> ges(A, B);
+
+  SfaOptions o;
+  o.out_dim = 5;
+  SfaAccumulator acc(5);
+  acc.start_segment();  // before any row: no effect
+  acc.add(first);
+  acc.start_segment();
+  acc.start_segment();  // twice: still one break
+  acc.add(second);
+  CHECK(acc.samples() == 7000);
+  CHECK(acc.differences() == 6998);
+  const SfaModel model = acc.fit(o);
+  CHECK((model.delta() - ges.eigenvalues()).cwiseAbs().maxCoeff() < 1e-10);
+  CHECK((model.mean() - mu).cwiseAbs().maxCoeff() < 1e-10);
+
+  // The plain concatenation differs (one spurious difference across the gap)...
+  const SfaModel joined = fit_sfa(both, o);
+  CHECK((joined.delta() - model.delta()).cwiseAbs().maxCoeff() > 1e-8);
+  // ... and the same segments cut into other blocks give the same sums.
+  SfaAccumulator blocks(5);
+  for (Index r = 0; r < 3000; r += 999) blocks.add(first.middleRows(r, std::min<Index>(999, 3000 - r)));
+  blocks.start_segment();
+  for (Index r = 0; r < 4000; r += 1234) blocks.add(second.middleRows(r, std::min<Index>(1234, 4000 - r)));
+  const SfaModel again = blocks.fit(o);
+  CHECK((again.delta() - model.delta()).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((again.weights() - model.weights()).cwiseAbs().maxCoeff() < 1e-9);
+
+  // Segments of one row each hold no difference at all.
+  SfaAccumulator single(5);
+  single.add(first.topRows(1));
+  single.start_segment();
+  single.add(first.middleRows(1, 1));
+  CHECK(single.differences() == 0);
+  CHECK_THROWS_WITH(single.fit(o), Catch::Contains("at least one difference"));
+}
+
 TEST_CASE("SFA with a singular B drops the degenerate direction and stays finite", "[sfa]") {
   MatrixXd X = mixture(sources(1200, 5, 51), 52);
   SECTION("duplicated column") {

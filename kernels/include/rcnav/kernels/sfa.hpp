@@ -30,6 +30,10 @@
 // thread count (the Gram kernel is rcnav::kernels::GramAccumulator: bit-identical with 1 or N
 // threads).
 //
+// Several segments (separate recordings, or a series with a test block cut out for
+// cross-validation): SfaAccumulator::start_segment() ends the current segment, so no difference
+// is taken across the gap; A is then normalised by the number of differences, T - segments.
+//
 // Errors: NaN/Inf input -> InvalidArgument naming the row and column; negative or NaN
 // eigenvalues beyond rounding -> NumericalError; fewer kept dimensions than out_dim ->
 // NumericalError naming both numbers.
@@ -99,12 +103,20 @@ class SfaAccumulator {
   // naming the global row and the column; the accumulator is then unchanged.
   void add(const Eigen::Ref<const MatrixXd>& block);
 
+  // The rows added next do not follow the rows added so far (another recording, or rows left
+  // out in between): no difference is taken across. The partial chunk is folded in now, so the
+  // sums depend on the data and on where the segments start, not on block sizes. A no-op before
+  // the first row and directly after another call.
+  void start_segment();
+
   Index features() const noexcept { return features_; }
   Index samples() const noexcept { return samples_; }
+  // Differences folded into A so far and pending: samples() - (number of non-empty segments).
+  Index differences() const noexcept;
 
   // Solves (7.5) on everything added so far (the accumulator stays usable: more rows may be
-  // added and fit called again). Needs >= 2 samples (InvalidArgument). out_dim > features ->
-  // InvalidArgument.
+  // added and fit called again). Needs >= 1 difference, i.e. a segment of >= 2 samples
+  // (InvalidArgument). out_dim > features -> InvalidArgument.
   SfaModel fit(const SfaOptions& options) const;
 
  private:
@@ -119,6 +131,8 @@ class SfaAccumulator {
 
   Index features_ = 0;
   Index samples_ = 0;
+  Index segments_ = 0;  // non-empty segments so far (the current one included)
+  bool segment_open_ = false;  // false before the first row and after start_segment()
   VectorXd shift_;      // x[0]: subtracted from every row before summing
   Sums sums_;
   MatrixXd pending_;    // (up to) kSfaChunkRows x n buffer of shifted rows not yet folded in
