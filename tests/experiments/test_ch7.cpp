@@ -77,6 +77,13 @@ TEST_CASE("ch7.sfa.S6 decodes positions from ICA place cells on a tiny configura
   // The last sixth of 24,000 steps, plus the d_t / 2 = 5 rows before it whose nearest
   // reservoir-rate sample is the first test sample.
   REQUIRE(s.result.details["test_rows"] == 4005);
+  // The cross-validated row (first 2 reservoirs, 6 blocks) and, switched off, no such row.
+  const auto& cv = row_named(s, "test position error over all 6 blocks");
+  REQUIRE(cv.n == 2);
+  REQUIRE(std::isfinite(cv.rcnav_mean));
+  REQUIRE(cv.rcnav_mean != ica.rcnav_mean);
+  const auto off = run_tiny("ch7.sfa.S6", {"protocol.cv_reservoirs=0"}, "nocv");
+  for (const auto& r : off.result.rows) REQUIRE(r.metric.find("over all") == std::string::npos);
   // Same seed, same numbers.
   REQUIRE(run_tiny("ch7.sfa.S6", {}, "run2").result.rows[0].rcnav_mean == ica.rcnav_mean);
 }
@@ -134,4 +141,41 @@ TEST_CASE("the RC-SFA-ICA pipeline localises from inputs that depend smoothly on
   CHECK(o.ica_error < 15.0);
   CHECK(o.sfa_error < 15.0);
   REQUIRE(o.ica_fields.cols() == 24);
+  REQUIRE(o.test_first_row == 25000 - 2);
+
+  // Cross-validation folds: the last fold is the default split (same numbers); an inner fold
+  // tests its own block and also localises (its training data lie on both sides of it).
+  using rcnav::experiments::ch7::TestFold;
+  const auto last = rcnav::experiments::ch7::run_rc_sfa(s, u, pos, 5, TestFold{5, 6});
+  REQUIRE(last.ica_error == o.ica_error);
+  REQUIRE(last.sfa_error == o.sfa_error);
+  const auto inner = rcnav::experiments::ch7::run_rc_sfa(s, u, pos, 5, TestFold{2, 6});
+  // Block [2000, 3000) of the 6,000 samples: original rows from 2000 * 5 - 2 to 3000 * 5 - 2.
+  REQUIRE(inner.test_first_row == 9998);
+  REQUIRE(inner.decoded.rows() == 5000);
+  CHECK(inner.ica_error < 15.0);
+  // The first fold's test block starts inside the warm-up, whose rows are not scored.
+  const auto front = rcnav::experiments::ch7::run_rc_sfa(s, u, pos, 5, TestFold{0, 6});
+  REQUIRE(front.test_first_row == 10 * 5 - 2);
+  REQUIRE_THROWS_AS(rcnav::experiments::ch7::run_rc_sfa(s, u, pos, 5, TestFold{6, 6}), rcnav::InvalidArgument);
+}
+
+TEST_CASE("cross-validation blocks of chapter 7 end with the thesis's held-out sixth", "[ch7]") {
+  using rcnav::experiments::ch7::cross_validation_blocks;
+  const auto b = cross_validation_blocks(3600, 5.0 / 6.0, 6);
+  REQUIRE(b.size() == 6);
+  for (int k = 0; k < 6; ++k) {
+    CHECK(b[static_cast<std::size_t>(k)].begin == 600 * k);
+    CHECK(b[static_cast<std::size_t>(k)].end == 600 * (k + 1));
+  }
+  // Uneven: 4,001 samples, n_train = floor(4001 * 5 / 6) = 3334, split into 5 blocks before it.
+  const auto u = cross_validation_blocks(4001, 5.0 / 6.0, 6);
+  CHECK(u[0].begin == 0);
+  CHECK(u[0].end == 666);
+  CHECK(u[4].end == 3334);
+  CHECK(u[5].begin == 3334);
+  CHECK(u[5].end == 4001);
+  for (std::size_t k = 1; k < u.size(); ++k) CHECK(u[k].begin == u[k - 1].end);
+  REQUIRE_THROWS_WITH(cross_validation_blocks(3600, 5.0 / 6.0, 1), Catch::Contains("folds = 1"));
+  REQUIRE_THROWS_AS(cross_validation_blocks(3, 0.5, 6), rcnav::InvalidArgument);
 }

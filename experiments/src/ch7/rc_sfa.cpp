@@ -1,6 +1,7 @@
 #include "ch7/rc_sfa.hpp"
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 #include "rcnav/engine/esn.hpp"
@@ -21,8 +22,21 @@ double median(VectorXd v) {
 
 }  // namespace
 
+std::vector<TestBlock> cross_validation_blocks(Index samples, double train_fraction, int folds) {
+  if (folds < 2) throw InvalidArgument("cross_validation_blocks: folds = " + std::to_string(folds) + " must be >= 2");
+  const auto n_train = static_cast<Index>(train_fraction * static_cast<double>(samples));
+  if (n_train < folds - 1 || n_train >= samples)
+    throw InvalidArgument("cross_validation_blocks: " + std::to_string(samples) + " samples cannot make " +
+                          std::to_string(folds) + " blocks");
+  std::vector<TestBlock> blocks;
+  for (int k = 0; k + 1 < folds; ++k)
+    blocks.push_back({n_train * k / (folds - 1), n_train * (k + 1) / (folds - 1)});
+  blocks.push_back({n_train, samples});
+  return blocks;
+}
+
 RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const MatrixXd& positions,
-                        std::uint64_t seed) {
+                        std::uint64_t seed, TestFold fold) {
   if (inputs.rows() != positions.rows() || positions.cols() != 2)
     throw InvalidArgument("run_rc_sfa: inputs and positions need the same rows and positions 2 columns");
   engine::ReservoirSpec spec = s.reservoir;
@@ -41,16 +55,39 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
 
   const Index ns = ux.rows();
   const Index warm = spec.warmup;
-  const auto n_train = static_cast<Index>(s.train_fraction * static_cast<double>(ns));
-  if (n_train - warm < 2 || n_train >= ns)
-    throw InvalidArgument("run_rc_sfa: too few samples for the split (" + std::to_string(ns) +
-                          " after downsampling, warm-up " + std::to_string(warm) + ")");
+  TestBlock block{static_cast<Index>(s.train_fraction * static_cast<double>(ns)), ns};
+  if (fold.folds != 0) {
+    const auto blocks = cross_validation_blocks(ns, s.train_fraction, fold.folds);
+    if (fold.index < 0 || fold.index >= fold.folds)
+      throw InvalidArgument("run_rc_sfa: fold " + std::to_string(fold.index) + " of " + std::to_string(fold.folds));
+    block = blocks[static_cast<std::size_t>(fold.index)];
+  }
+  // Training samples: [warm, a_end) before the test block and [b_begin, ns) after it.
+  const Index test_begin = std::max(block.begin, warm);
+  const Index a_end = std::max(block.begin, warm), b_begin = std::max(block.end, warm);
+  const Index n_fit = (a_end - warm) + (ns - b_begin);
+  if (block.begin < 0 || block.end > ns || block.begin >= block.end || test_begin >= block.end || n_fit < 2)
+    throw InvalidArgument("run_rc_sfa: test block [" + std::to_string(block.begin) + ", " +
+                          std::to_string(block.end) + ") does not fit " + std::to_string(ns) +
+                          " samples after downsampling with warm-up " + std::to_string(warm));
+  // Rows [a0, a1) and [b0, b1) of M stacked (the training rows of a fold).
+  auto training_rows = [](const MatrixXd& M, Index a0, Index a1, Index b0, Index b1) {
+    MatrixXd out(a1 - a0 + b1 - b0, M.cols());
+    out << M.middleRows(a0, a1 - a0), M.middleRows(b0, b1 - b0);
+    return out;
+  };
 
-  const kernels::SfaModel sfa = kernels::fit_sfa(ux.middleRows(warm, n_train - warm), s.sfa);
+  kernels::SfaAccumulator acc(ux.cols());
+  acc.add(ux.middleRows(warm, a_end - warm));
+  acc.start_segment();
+  acc.add(ux.middleRows(b_begin, ns - b_begin));
+  const kernels::SfaModel sfa = acc.fit(s.sfa);
   const MatrixXd y_sfa = sfa.transform(ux);
   kernels::FastIcaOptions ica_options = s.ica;
   ica_options.seed = derive_seed(seed, {7});
-  const kernels::FastIcaModel ica = kernels::fit_fastica(y_sfa.middleRows(warm, n_train - warm), ica_options);
+  const kernels::FastIcaModel ica =
+      b_begin == ns ? kernels::fit_fastica(y_sfa.middleRows(warm, a_end - warm), ica_options)
+                    : kernels::fit_fastica(training_rows(y_sfa, warm, a_end, b_begin, ns), ica_options);
   const MatrixXd y_ica = ica.transform(y_sfa);
 
   // Step 5 of Sec. 9.2: outputs brought back to the original rate (each row the nearest
@@ -58,34 +95,40 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
   // rows of the training samples. Test rows decode to the same cell within each sample's
   // block of rows, so they are decoded once per reservoir-rate sample and spread the same way
   // (the same numbers, d_t times fewer decodes).
-  const Index first = kernels::nearest_row_begin(warm, static_cast<int>(dt), ns, T);
-  const Index split = kernels::nearest_row_begin(n_train, static_cast<int>(dt), ns, T);
+  auto row_of = [&](Index k) { return kernels::nearest_row_begin(k, static_cast<int>(dt), ns, T); };
+  const Index first = row_of(warm), a_rows_end = row_of(a_end), b_rows_begin = row_of(b_begin);
+  const Index test_first = row_of(test_begin), test_end = row_of(block.end);
   const MatrixXd ica_up = engine::upsample(spec, y_ica, T), sfa_up = engine::upsample(spec, y_sfa, T);
-  const engine::PlaceCellDecoder ica_dec(ica_up.middleRows(first, split - first),
-                                         positions.middleRows(first, split - first), s.grid);
-  const engine::PlaceCellDecoder sfa_dec(sfa_up.middleRows(first, split - first),
-                                         positions.middleRows(first, split - first), s.grid);
-  const Index test_rows = T - split;
+  auto decoder = [&](const MatrixXd& up) {
+    if (b_rows_begin == T)
+      return engine::PlaceCellDecoder(up.middleRows(first, a_rows_end - first),
+                                      positions.middleRows(first, a_rows_end - first), s.grid);
+    return engine::PlaceCellDecoder(training_rows(up, first, a_rows_end, b_rows_begin, T),
+                                    training_rows(positions, first, a_rows_end, b_rows_begin, T), s.grid);
+  };
+  const engine::PlaceCellDecoder ica_dec = decoder(ica_up), sfa_dec = decoder(sfa_up);
+  const Index test_rows = test_end - test_first;
   auto decode_held = [&](const engine::PlaceCellDecoder& dec, const MatrixXd& y) {
-    const MatrixXd coarse = dec.decode(y.middleRows(n_train, ns - n_train));
+    const MatrixXd coarse = dec.decode(y.middleRows(test_begin, block.end - test_begin));
     MatrixXd held(test_rows, 2);
     for (Index t = 0; t < test_rows; ++t)
-      held.row(t) =
-          coarse.row(std::min(kernels::nearest_row(split + t, static_cast<int>(dt)) - n_train, coarse.rows() - 1));
+      held.row(t) = coarse.row(std::clamp<Index>(
+          kernels::nearest_row(test_first + t, static_cast<int>(dt)) - test_begin, 0, coarse.rows() - 1));
     return held;
   };
-  const MatrixXd truth = positions.bottomRows(test_rows);
+  const MatrixXd truth = positions.middleRows(test_first, test_rows);
 
   RcSfaOutcome o;
-  o.train_rows = split - first;
+  o.test_first_row = test_first;
+  o.train_rows = (a_rows_end - first) + (T - b_rows_begin);
   o.decoded = decode_held(ica_dec, y_ica);
   o.ica_error = engine::mean_euclidean_error(o.decoded, truth);
   o.sfa_error = engine::mean_euclidean_error(decode_held(sfa_dec, y_sfa), truth);
   o.ica_selectivity_all = ica_dec.place_selectivity();
   o.ica_selectivity = median(o.ica_selectivity_all);
   o.sfa_selectivity = median(sfa_dec.place_selectivity());
-  o.sfa_test = sfa_up.bottomRows(test_rows);
-  o.ica_test = ica_up.bottomRows(test_rows);
+  o.sfa_test = sfa_up.middleRows(test_first, test_rows);
+  o.ica_test = ica_up.middleRows(test_first, test_rows);
   o.ica_fields = ica_dec.place_fields();
   o.grid_x = ica_dec.cells_x();
   o.grid_y = ica_dec.cells_y();

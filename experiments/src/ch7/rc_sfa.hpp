@@ -4,6 +4,7 @@
 // -> SFA on the standardised [u; x] (7.5, 7.6) -> FastICA (7.14, sorted by kurtosis 7.15) ->
 // outputs held back to the original rate -> Bayesian place-cell decoding (7.16-7.18).
 #include <cstdint>
+#include <vector>
 
 #include "rcnav/engine/place_cells.hpp"
 #include "rcnav/engine/reservoir_spec.hpp"
@@ -21,8 +22,29 @@ struct RcSfaSettings {
   double train_fraction = 5.0 / 6.0;   // of the downsampled samples (Sec. 7.4.1)
 };
 
+// Downsampled samples [begin, end) of a test block.
+struct TestBlock {
+  Index begin = 0, end = 0;
+};
+
+// Blocks for cross-validation over one recording of `samples` downsampled samples: `folds`
+// blocks of which the last is the default test block [floor(train_fraction * samples), samples)
+// and the first folds - 1 split the samples before it evenly. folds >= 2.
+std::vector<TestBlock> cross_validation_blocks(Index samples, double train_fraction, int folds);
+
+// Which block of the recording is the test set: fold `index` of cross_validation_blocks(samples,
+// train_fraction, folds). SFA, ICA and the decoder train on all other samples after the warm-up
+// (two segments when the block is inside the series: no SFA difference is taken across the
+// gap). The default (folds = 0) is the thesis's split, the same as the last fold: the last
+// (1 - train_fraction) of the samples.
+struct TestFold {
+  int index = 0;
+  int folds = 0;
+};
+
 // Everything one random reservoir produces; positions and activations at the original rate.
 struct RcSfaOutcome {
+  Index test_first_row = 0;      // first original-rate row of the test set
   Index train_rows = 0;          // original-rate rows used to build the decoder
   MatrixXd sfa_test, ica_test;   // test rows x n_SFA / n_ICA (held to the original rate)
   MatrixXd decoded;              // test rows x 2 (ICA decoding)
@@ -38,10 +60,13 @@ struct RcSfaOutcome {
   bool ica_converged = false;
 };
 
-// inputs: T x n_i sensor readings at the original rate; positions: T x 2 (x, y). The first
-// train_fraction of the downsampled samples (after the reservoir's warm-up rows) train SFA,
-// ICA and the decoder; the rest is the test set. `seed` draws the reservoir and the ICA start.
+// inputs: T x n_i sensor readings at the original rate; positions: T x 2 (x, y). By default the
+// first train_fraction of the downsampled samples (after the reservoir's warm-up rows) train SFA,
+// ICA and the decoder and the rest is the test set; `fold` picks another test block (test rows
+// inside the warm-up are not scored). `seed` draws the reservoir and the ICA start, so the same
+// seed gives the same reservoir in every fold. A fold index outside [0, folds) or a block leaving
+// fewer than 2 training samples -> InvalidArgument.
 RcSfaOutcome run_rc_sfa(const RcSfaSettings& settings, const MatrixXd& inputs, const MatrixXd& positions,
-                        std::uint64_t seed);
+                        std::uint64_t seed, TestFold fold = {});
 
 }  // namespace rcnav::experiments::ch7

@@ -84,6 +84,35 @@ std::vector<RcSfaOutcome> run_reservoirs(const RcSfaSettings& s, const Data& d, 
   return out;
 }
 
+// The held-out block is one sixth of one recording, and which part of the maze it covers moves
+// the error more than the reservoirs do (docs/ch7.md: 29-62 d.u. over recording seeds in S6).
+// The first `cv_n` reservoirs are therefore also scored with every other block as the test set;
+// the last block is the held-out run already in `held`. Returns, per reservoir, the mean error
+// over the test rows of all blocks (ICA decoding).
+std::vector<double> cross_validated_errors(const RcSfaSettings& s, const Data& d, const RunContext& c, int cv_n,
+                                           int folds, const std::vector<RcSfaOutcome>& held) {
+  const int per = folds - 1;
+  std::vector<double> err_sum(static_cast<std::size_t>(cv_n * per)), rows(err_sum.size());
+  ch4::for_each_reservoir(cv_n * per, c.progress, [&](int task) {
+    const int r = task / per, k = task % per;
+    const auto o = run_rc_sfa(s, d.inputs, d.positions, ch4::reservoir_seed(c.seed, r, 0), TestFold{k, folds});
+    const auto i = static_cast<std::size_t>(task);
+    err_sum[i] = o.ica_error * static_cast<double>(o.decoded.rows());
+    rows[i] = static_cast<double>(o.decoded.rows());
+  });
+  std::vector<double> pooled;
+  for (int r = 0; r < cv_n; ++r) {
+    const auto& h = held[static_cast<std::size_t>(r)];
+    double e = h.ica_error * static_cast<double>(h.decoded.rows()), n = static_cast<double>(h.decoded.rows());
+    for (int k = 0; k < per; ++k) {
+      e += err_sum[static_cast<std::size_t>(r * per + k)];
+      n += rows[static_cast<std::size_t>(r * per + k)];
+    }
+    pooled.push_back(e / n);
+  }
+  return pooled;
+}
+
 template <class F>
 Stat stat_over(const std::vector<RcSfaOutcome>& o, F f) {
   std::vector<double> v;
@@ -252,6 +281,17 @@ class RcSfaExperiment final : public Experiment {
                              stat_over(o, [](const auto& x) { return x.ica_error; }), cfg, "thesis.test_error");
     ch4::note_if_notable(row, why);
     res.rows.push_back(row);
+    if (const int cv_n = static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n));
+        cv_n > 0) {
+      const int folds = static_cast<int>(cfg.integer_in("protocol.cv_folds", 2, 100));
+      auto cv_row = ch4::make_row(id_,
+                                  fmt::format("test position error over all {} blocks (cross-validated, ICA units, "
+                                              "first {} reservoirs)", folds, cv_n),
+                                  "d.u.", stat_of(cross_validated_errors(s, d, c, cv_n, folds, o)), cfg,
+                                  "thesis.test_error");
+      ch4::note_if_notable(cv_row, why);
+      res.rows.push_back(cv_row);
+    }
     res.rows.push_back(ch4::make_row(id_, "test position error (SFA units, Bayesian decoding)", "d.u.",
                                      stat_over(o, [](const auto& x) { return x.sfa_error; }), cfg, ""));
     const Stat ica_sel = stat_over(o, [](const auto& x) { return x.ica_selectivity; });
@@ -287,8 +327,8 @@ class RcSfaExperiment final : public Experiment {
 
     // Figures of reservoir 0 on the test data.
     const auto& o0 = o.front();
-    const Index first = d.positions.rows() - o0.decoded.rows();
-    const MatrixXd truth = d.positions.bottomRows(o0.decoded.rows());
+    const Index first = o0.test_first_row;
+    const MatrixXd truth = d.positions.middleRows(first, o0.decoded.rows());
     auto fig = [&](const std::string& file, const std::string& caption) { res.figures.push_back({file, caption}); };
     sfa_time_figure(o0, first, (c.out_dir / "fig7_4a_sfa_time.svg").string());
     fig("fig7_4a_sfa_time.svg", "Fig. 7.4(a): SFA units 1, 12, 24 over the test steps");
