@@ -87,30 +87,39 @@ std::vector<RcSfaOutcome> run_reservoirs(const RcSfaSettings& s, const Data& d, 
 // The held-out block is one sixth of one recording, and which part of the maze it covers moves
 // the error more than the reservoirs do (docs/ch7.md: 29-62 d.u. over recording seeds in S6).
 // The first `cv_n` reservoirs are therefore also scored with every other block as the test set;
-// the last block is the held-out run already in `held`. Returns, per reservoir, the mean error
-// over the test rows of all blocks (ICA decoding).
-std::vector<double> cross_validated_errors(const RcSfaSettings& s, const Data& d, const RunContext& c, int cv_n,
-                                           int folds, const std::vector<RcSfaOutcome>& held) {
+// the last block is the held-out run already in `held`.
+struct CrossValidated {
+  std::vector<double> pooled;        // per reservoir: mean ICA error over the test rows of all blocks
+  std::vector<double> block_errors;  // per block: mean ICA error over the cv_n reservoirs
+};
+
+CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, const RunContext& c, int cv_n, int folds,
+                                      const std::vector<RcSfaOutcome>& held) {
+  const auto at = [folds](int r, int k) { return static_cast<std::size_t>(r * folds + k); };
+  std::vector<double> err(static_cast<std::size_t>(cv_n * folds)), rows(err.size());
+  for (int r = 0; r < cv_n; ++r) {
+    err[at(r, folds - 1)] = held[static_cast<std::size_t>(r)].ica_error;
+    rows[at(r, folds - 1)] = static_cast<double>(held[static_cast<std::size_t>(r)].decoded.rows());
+  }
   const int per = folds - 1;
-  std::vector<double> err_sum(static_cast<std::size_t>(cv_n * per)), rows(err_sum.size());
   ch4::for_each_reservoir(cv_n * per, c.progress, [&](int task) {
     const int r = task / per, k = task % per;
     const auto o = run_rc_sfa(s, d.inputs, d.positions, ch4::reservoir_seed(c.seed, r, 0), TestFold{k, folds});
-    const auto i = static_cast<std::size_t>(task);
-    err_sum[i] = o.ica_error * static_cast<double>(o.decoded.rows());
-    rows[i] = static_cast<double>(o.decoded.rows());
+    err[at(r, k)] = o.ica_error;
+    rows[at(r, k)] = static_cast<double>(o.decoded.rows());
   });
-  std::vector<double> pooled;
+  CrossValidated cv;
   for (int r = 0; r < cv_n; ++r) {
-    const auto& h = held[static_cast<std::size_t>(r)];
-    double e = h.ica_error * static_cast<double>(h.decoded.rows()), n = static_cast<double>(h.decoded.rows());
-    for (int k = 0; k < per; ++k) {
-      e += err_sum[static_cast<std::size_t>(r * per + k)];
-      n += rows[static_cast<std::size_t>(r * per + k)];
-    }
-    pooled.push_back(e / n);
+    double e = 0.0, n = 0.0;
+    for (int k = 0; k < folds; ++k) e += err[at(r, k)] * rows[at(r, k)], n += rows[at(r, k)];
+    cv.pooled.push_back(e / n);
   }
-  return pooled;
+  for (int k = 0; k < folds; ++k) {
+    double e = 0.0;
+    for (int r = 0; r < cv_n; ++r) e += err[at(r, k)];
+    cv.block_errors.push_back(e / cv_n);
+  }
+  return cv;
 }
 
 template <class F>
@@ -281,13 +290,15 @@ class RcSfaExperiment final : public Experiment {
                              stat_over(o, [](const auto& x) { return x.ica_error; }), cfg, "thesis.test_error");
     ch4::note_if_notable(row, why);
     res.rows.push_back(row);
+    CrossValidated cv;
     if (const int cv_n = static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n));
         cv_n > 0) {
       const int folds = static_cast<int>(cfg.integer_in("protocol.cv_folds", 2, 100));
       auto cv_row = ch4::make_row(id_,
-                                  fmt::format("test position error over all {} blocks (cross-validated, ICA units, "
-                                              "first {} reservoirs)", folds, cv_n),
-                                  "d.u.", stat_of(cross_validated_errors(s, d, c, cv_n, folds, o)), cfg,
+                                  fmt::format("test position error over all {} blocks (cross-validated, ICA units, {})",
+                                              folds, cv_n == 1 ? std::string("reservoir 1")
+                                                               : fmt::format("first {} reservoirs", cv_n)),
+                                  "d.u.", stat_of((cv = cross_validated_errors(s, d, c, cv_n, folds, o)).pooled), cfg,
                                   "thesis.test_error");
       ch4::note_if_notable(cv_row, why);
       res.rows.push_back(cv_row);
@@ -368,6 +379,7 @@ class RcSfaExperiment final : public Experiment {
                    {"ica_converged_runs", converged},
                    {"sfa_dropped_dimensions_max", dropped},
                    {"collisions", d.rec.collisions()}};
+    if (!cv.block_errors.empty()) res.details["cv_block_errors"] = cv.block_errors;  // first block first
     return res;
   }
 
