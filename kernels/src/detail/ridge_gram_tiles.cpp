@@ -6,6 +6,8 @@
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #include "ridge_gram_tiles.hpp"
 
+#include "column_sums.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -84,16 +86,7 @@ void gram_update(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Mat
 }
 
 void add_column_sums_of_squares(const Eigen::Ref<const MatrixXd>& Y, VectorXd& s) {
-  const Index rows = Y.rows();
-  for (Index c = 0; c < Y.cols(); ++c) {
-    const double* y = Y.col(c).data();
-    double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    Index r = 0;
-    for (; r + 8 <= rows; r += 8)
-      for (int l = 0; l < 8; ++l) acc[l] += y[r + l] * y[r + l];
-    for (; r < rows; ++r) acc[0] += y[r] * y[r];
-    s(c) += ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
-  }
+  add_column_sums_of(Y, s, [](double v) { return v * v; });
 }
 
 }  // namespace rcnav::kernels::detail
