@@ -158,6 +158,15 @@ TEST_CASE("the RC-SFA-ICA pipeline localises from inputs that depend smoothly on
   const auto front = rcnav::experiments::ch7::run_rc_sfa(s, u, pos, 5, TestFold{0, 6});
   REQUIRE(front.test_first_row == 10 * 5 - 2);
   REQUIRE_THROWS_AS(rcnav::experiments::ch7::run_rc_sfa(s, u, pos, 5, TestFold{6, 6}), rcnav::InvalidArgument);
+
+  // Share of test rows in cells no training row visited: move the last 5,000 steps to x = 95,
+  // where the walk (kept to x <= 60 before) never went; only the 2 test rows before step
+  // 25,000 stay in visited cells.
+  CHECK(o.test_unvisited < 0.05);
+  MatrixXd moved = pos;
+  for (rcnav::Index t = 0; t < T; ++t) moved(t, 0) = t >= 25000 ? 95.0 : std::min(pos(t, 0), 60.0);
+  const auto away = rcnav::experiments::ch7::run_rc_sfa(s, u, moved, 5);
+  CHECK(away.test_unvisited == Approx(5000.0 / 5002.0));
 }
 
 TEST_CASE("cross-validation blocks of chapter 7 end with the thesis's held-out sixth", "[ch7]") {

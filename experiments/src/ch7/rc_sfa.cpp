@@ -123,6 +123,12 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
   o.train_rows = (a_rows_end - first) + (T - b_rows_begin);
   o.decoded = decode_held(ica_dec, y_ica);
   o.ica_error = engine::mean_euclidean_error(o.decoded, truth);
+  // Cells with no training visit have prior 0 and are never decoded: test rows there cannot be
+  // decoded in place (docs/ch7.md: this share explains most of the spread between blocks).
+  Index unvisited = 0;
+  for (Index t = 0; t < test_rows; ++t)
+    unvisited += ica_dec.visits()(ica_dec.cell_of(truth(t, 0), truth(t, 1))) == 0 ? 1 : 0;
+  o.test_unvisited = test_rows > 0 ? static_cast<double>(unvisited) / static_cast<double>(test_rows) : 0.0;
   o.sfa_error = engine::mean_euclidean_error(decode_held(sfa_dec, y_sfa), truth);
   o.ica_selectivity_all = ica_dec.place_selectivity();
   o.ica_selectivity = median(o.ica_selectivity_all);

@@ -49,6 +49,7 @@ struct RcSfaOutcome {
   MatrixXd sfa_test, ica_test;   // test rows x n_SFA / n_ICA (held to the original rate)
   MatrixXd decoded;              // test rows x 2 (ICA decoding)
   double ica_error = 0.0;        // mean Euclidean error on the test rows (d.u.)
+  double test_unvisited = 0.0;   // fraction of test rows in decoder cells no training row visited
   double sfa_error = 0.0;        // the same, decoding from the SFA units
   double ica_selectivity = 0.0;  // median place selectivity of the ICA units
   double sfa_selectivity = 0.0;  // ... of the SFA units

@@ -91,15 +91,17 @@ std::vector<RcSfaOutcome> run_reservoirs(const RcSfaSettings& s, const Data& d, 
 struct CrossValidated {
   std::vector<double> pooled;        // per reservoir: mean ICA error over the test rows of all blocks
   std::vector<double> block_errors;  // per block: mean ICA error over the cv_n reservoirs
+  std::vector<double> block_unvisited;  // per block: share of its test rows in cells unvisited in training
 };
 
 CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, const RunContext& c, int cv_n, int folds,
                                       const std::vector<RcSfaOutcome>& held) {
   const auto at = [folds](int r, int k) { return static_cast<std::size_t>(r * folds + k); };
-  std::vector<double> err(static_cast<std::size_t>(cv_n * folds)), rows(err.size());
+  std::vector<double> err(static_cast<std::size_t>(cv_n * folds)), rows(err.size()), unvisited(err.size());
   for (int r = 0; r < cv_n; ++r) {
     err[at(r, folds - 1)] = held[static_cast<std::size_t>(r)].ica_error;
     rows[at(r, folds - 1)] = static_cast<double>(held[static_cast<std::size_t>(r)].decoded.rows());
+    unvisited[at(r, folds - 1)] = held[static_cast<std::size_t>(r)].test_unvisited;
   }
   const int per = folds - 1;
   ch4::for_each_reservoir(cv_n * per, c.progress, [&](int task) {
@@ -107,6 +109,7 @@ CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, con
     const auto o = run_rc_sfa(s, d.inputs, d.positions, ch4::reservoir_seed(c.seed, r, 0), TestFold{k, folds});
     err[at(r, k)] = o.ica_error;
     rows[at(r, k)] = static_cast<double>(o.decoded.rows());
+    unvisited[at(r, k)] = o.test_unvisited;
   });
   CrossValidated cv;
   for (int r = 0; r < cv_n; ++r) {
@@ -118,6 +121,7 @@ CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, con
     double e = 0.0;
     for (int r = 0; r < cv_n; ++r) e += err[at(r, k)];
     cv.block_errors.push_back(e / cv_n);
+    cv.block_unvisited.push_back(unvisited[at(0, k)]);  // the same for every reservoir (positions only)
   }
   return cv;
 }
@@ -379,7 +383,11 @@ class RcSfaExperiment final : public Experiment {
                    {"ica_converged_runs", converged},
                    {"sfa_dropped_dimensions_max", dropped},
                    {"collisions", d.rec.collisions()}};
-    if (!cv.block_errors.empty()) res.details["cv_block_errors"] = cv.block_errors;  // first block first
+    res.details["test_rows_in_unvisited_cells"] = o0.test_unvisited;
+    if (!cv.block_errors.empty()) {  // first block first
+      res.details["cv_block_errors"] = cv.block_errors;
+      res.details["cv_block_unvisited"] = cv.block_unvisited;
+    }
     return res;
   }
 
