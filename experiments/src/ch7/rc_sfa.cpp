@@ -62,11 +62,12 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
       throw InvalidArgument("run_rc_sfa: fold " + std::to_string(fold.index) + " of " + std::to_string(fold.folds));
     block = blocks[static_cast<std::size_t>(fold.index)];
   }
-  // Training samples: [warm, a_end) before the test block and [b_begin, ns) after it.
-  const Index test_begin = std::max(block.begin, warm);
+  // Training samples: [warm, a_end) before the test block and [b_begin, ns) after it; the test
+  // samples [a_end, block.end) (test rows inside the warm-up are not scored).
   const Index a_end = std::max(block.begin, warm), b_begin = std::max(block.end, warm);
+  const Index test_begin = a_end;
   const Index n_fit = (a_end - warm) + (ns - b_begin);
-  if (block.begin < 0 || block.end > ns || block.begin >= block.end || test_begin >= block.end || n_fit < 2)
+  if (test_begin >= block.end || n_fit < 2)
     throw InvalidArgument("run_rc_sfa: test block [" + std::to_string(block.begin) + ", " +
                           std::to_string(block.end) + ") does not fit " + std::to_string(ns) +
                           " samples after downsampling with warm-up " + std::to_string(warm));
@@ -85,9 +86,8 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
   const MatrixXd y_sfa = sfa.transform(ux);
   kernels::FastIcaOptions ica_options = s.ica;
   ica_options.seed = derive_seed(seed, {7});
-  const kernels::FastIcaModel ica =
-      b_begin == ns ? kernels::fit_fastica(y_sfa.middleRows(warm, a_end - warm), ica_options)
-                    : kernels::fit_fastica(training_rows(y_sfa, warm, a_end, b_begin, ns), ica_options);
+  // (FastICA depends on the values only, so the stacked copy gives what a view would.)
+  const kernels::FastIcaModel ica = kernels::fit_fastica(training_rows(y_sfa, warm, a_end, b_begin, ns), ica_options);
   const MatrixXd y_ica = ica.transform(y_sfa);
 
   // Step 5 of Sec. 9.2: outputs brought back to the original rate (each row the nearest
@@ -100,7 +100,7 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
   const Index test_first = row_of(test_begin), test_end = row_of(block.end);
   const MatrixXd ica_up = engine::upsample(spec, y_ica, T), sfa_up = engine::upsample(spec, y_sfa, T);
   auto decoder = [&](const MatrixXd& up) {
-    if (b_rows_begin == T)
+    if (b_rows_begin == T)  // the default split: a view, not a copy of ~150 MB
       return engine::PlaceCellDecoder(up.middleRows(first, a_rows_end - first),
                                       positions.middleRows(first, a_rows_end - first), s.grid);
     return engine::PlaceCellDecoder(training_rows(up, first, a_rows_end, b_rows_begin, T),

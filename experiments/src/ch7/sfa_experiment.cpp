@@ -97,11 +97,13 @@ struct CrossValidated {
 CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, const RunContext& c, int cv_n, int folds,
                                       const std::vector<RcSfaOutcome>& held) {
   const auto at = [folds](int r, int k) { return static_cast<std::size_t>(r * folds + k); };
-  std::vector<double> err(static_cast<std::size_t>(cv_n * folds)), rows(err.size()), unvisited(err.size());
+  std::vector<double> err(static_cast<std::size_t>(cv_n * folds)), rows(err.size());
+  CrossValidated cv;
+  cv.block_unvisited.resize(static_cast<std::size_t>(folds));  // positions only: the same for every reservoir
+  cv.block_unvisited.back() = held.front().test_unvisited;
   for (int r = 0; r < cv_n; ++r) {
     err[at(r, folds - 1)] = held[static_cast<std::size_t>(r)].ica_error;
     rows[at(r, folds - 1)] = static_cast<double>(held[static_cast<std::size_t>(r)].decoded.rows());
-    unvisited[at(r, folds - 1)] = held[static_cast<std::size_t>(r)].test_unvisited;
   }
   const int per = folds - 1;
   ch4::for_each_reservoir(cv_n * per, c.progress, [&](int task) {
@@ -109,9 +111,8 @@ CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, con
     const auto o = run_rc_sfa(s, d.inputs, d.positions, ch4::reservoir_seed(c.seed, r, 0), TestFold{k, folds});
     err[at(r, k)] = o.ica_error;
     rows[at(r, k)] = static_cast<double>(o.decoded.rows());
-    unvisited[at(r, k)] = o.test_unvisited;
+    if (r == 0) cv.block_unvisited[static_cast<std::size_t>(k)] = o.test_unvisited;
   });
-  CrossValidated cv;
   for (int r = 0; r < cv_n; ++r) {
     double e = 0.0, n = 0.0;
     for (int k = 0; k < folds; ++k) e += err[at(r, k)] * rows[at(r, k)], n += rows[at(r, k)];
@@ -121,7 +122,6 @@ CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, con
     double e = 0.0;
     for (int r = 0; r < cv_n; ++r) e += err[at(r, k)];
     cv.block_errors.push_back(e / cv_n);
-    cv.block_unvisited.push_back(unvisited[at(0, k)]);  // the same for every reservoir (positions only)
   }
   return cv;
 }
@@ -298,12 +298,12 @@ class RcSfaExperiment final : public Experiment {
     if (const int cv_n = static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n));
         cv_n > 0) {
       const int folds = static_cast<int>(cfg.integer_in("protocol.cv_folds", 2, 100));
+      cv = cross_validated_errors(s, d, c, cv_n, folds, o);
       auto cv_row = ch4::make_row(id_,
                                   fmt::format("test position error over all {} blocks (cross-validated, ICA units, {})",
                                               folds, cv_n == 1 ? std::string("reservoir 1")
                                                                : fmt::format("first {} reservoirs", cv_n)),
-                                  "d.u.", stat_of((cv = cross_validated_errors(s, d, c, cv_n, folds, o)).pooled), cfg,
-                                  "thesis.test_error");
+                                  "d.u.", stat_of(cv.pooled), cfg, "thesis.test_error");
       ch4::note_if_notable(cv_row, why);
       res.rows.push_back(cv_row);
     }
