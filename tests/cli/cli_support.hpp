@@ -14,6 +14,7 @@
 
 #include "rcnav/kernels/npy.hpp"
 #include "rcnav/kernels/types.hpp"
+#include "temp_paths.hpp"
 
 namespace cli_test {
 
@@ -23,9 +24,7 @@ namespace fs = std::filesystem;
 struct TempDir {
   fs::path path;
   TempDir() {
-    static int counter = 0;
-    path = fs::temp_directory_path() / ("rcnav_test_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path);
+    path = rcnav::test::unique_temp_path("cli");
     fs::create_directories(path);
   }
   ~TempDir() { fs::remove_all(path); }

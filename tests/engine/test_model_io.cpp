@@ -10,6 +10,7 @@
 #include "rcnav/kernels/npy.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "random_data.hpp"
+#include "temp_paths.hpp"
 
 using namespace rcnav;
 using namespace rcnav::engine;
@@ -18,11 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path fresh_folder(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("rcnav_test_model_io_" + name);
-  fs::remove_all(p);
-  return p;
-}
+fs::path fresh_folder(const std::string& name) { return rcnav::test::unique_temp_path("model_io_" + name); }
 
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;

@@ -6,6 +6,7 @@
 
 #include "rcnav/engine/reservoir_spec.hpp"
 #include "rcnav/kernels/error.hpp"
+#include "temp_paths.hpp"
 
 using namespace rcnav;
 using namespace rcnav::engine;
@@ -159,7 +160,9 @@ TEST_CASE("JSON round trip and errors", "[spec][json]") {
 }
 
 TEST_CASE("save and load TOML files", "[spec][toml]") {
-  const auto path = std::filesystem::temp_directory_path() / "rcnav_test_spec.toml";
+  const auto dir = rcnav::test::unique_temp_path("spec");
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "spec.toml";
   ReservoirSpec s;
   s.leak = 0.25;
   save_spec_toml(path, s);

@@ -8,6 +8,7 @@
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
+#include "temp_paths.hpp"
 
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
@@ -40,7 +41,7 @@ const ResultRow* find_row(const ExperimentResult& r, const std::string& metric) 
 }  // namespace
 
 TEST_CASE("ch3.recna runs end to end on a tiny configuration", "[ch3][recna]") {
-  const fs::path dir = fs::temp_directory_path() / "rcnav_test_ch3_recna";
+  const fs::path dir = rcnav::test::unique_temp_path("ch3_recna");
   const auto r = run_tiny(dir);
 
   // Table 3.3: five rows per size, three generalisation rows per size, four baseline rows, two
@@ -89,7 +90,7 @@ TEST_CASE("ch3.recna runs end to end on a tiny configuration", "[ch3][recna]") {
 }
 
 TEST_CASE("ch3.recna gives the same numbers for the same seed", "[ch3][recna]") {
-  const fs::path dir = fs::temp_directory_path() / "rcnav_test_ch3_recna_repeat";
+  const fs::path dir = rcnav::test::unique_temp_path("ch3_recna_repeat");
   const std::vector<std::string> small = {"reservoir.sizes=[12]", "figures.size=12", "protocol.runs=1",
                                           "protocol.baseline=false", "world.generalisation=\"\""};
   const auto a = run_tiny(dir, small);

@@ -8,6 +8,7 @@
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
+#include "temp_paths.hpp"
 
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
@@ -17,8 +18,7 @@ TEST_CASE("ch3.tmaze runs end to end on a tiny configuration", "[ch3][tmaze]") {
   const Experiment& e = *require_experiment("ch3.tmaze");
   const Config c = make_config(e, Protocol::Full,
                                {"reservoir.size=20", "data.episodes=4", "protocol.reservoirs=2", "protocol.runs=2"});
-  const fs::path dir = fs::temp_directory_path() / "rcnav_test_ch3_tmaze";
-  fs::remove_all(dir);
+  const fs::path dir = rcnav::test::unique_temp_path("ch3_tmaze");
   fs::create_directories(dir);
   RunContext ctx{c, Protocol::Full, dir, 11, 0, nullptr};
   const auto r = e.run(ctx);

@@ -17,6 +17,7 @@
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/threading.hpp"
+#include "temp_paths.hpp"
 
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
@@ -66,11 +67,7 @@ protocol.reservoirs = 2
   }
 };
 
-fs::path fresh_dir(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("rcnav_test_framework_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return rcnav::test::unique_temp_path("framework_" + name); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);

@@ -18,6 +18,7 @@
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/npy.hpp"
 #include "rcnav/kernels/random.hpp"
+#include "temp_paths.hpp"
 
 namespace fs = std::filesystem;
 using rcnav::InvalidArgument;
@@ -30,10 +31,7 @@ namespace {
 struct TempDir {
   fs::path path;
   TempDir() {
-    static int counter = 0;
-    path = fs::temp_directory_path() /
-           ("rcnav_test_npy_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path);
+    path = rcnav::test::unique_temp_path("npy");
     fs::create_directories(path);
   }
   ~TempDir() { fs::remove_all(path); }

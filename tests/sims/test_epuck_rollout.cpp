@@ -16,6 +16,7 @@
 #include "rcnav/sims/epuck/wall_follower.hpp"
 #include "rcnav/sims/epuck/worlds.hpp"
 #include "rcnav/sims/rollout.hpp"
+#include "temp_paths.hpp"
 
 using namespace rcnav::sims;
 using namespace rcnav::sims::epuck;
@@ -130,8 +131,7 @@ TEST_CASE("recordings export wheel speeds and previous rooms", "[epuck][rollout]
   CHECK(wheels[2 * 49] == Approx(sim.applied_wheels().left));
   CHECK(wheels[2 * 49 + 1] == Approx(sim.applied_wheels().right));
 
-  const auto dir = std::filesystem::path(RCNAV_BINARY_DIR) / "test_epuck_export";
-  std::filesystem::remove_all(dir);
+  const auto dir = rcnav::test::unique_temp_path("epuck_export");
   rec.save_npy(dir);
   save_epuck_npy(rec, o.model, dir);
   const auto a = rcnav::npy::load(dir / "wheels.npy");

@@ -14,6 +14,7 @@
 #include "rcnav/sims/rollout.hpp"
 #include "rcnav/sims/sinar/reactive.hpp"
 #include "rcnav/sims/sinar/robot.hpp"
+#include "temp_paths.hpp"
 
 using namespace rcnav::sims;
 using namespace rcnav::sims::sinar;
@@ -118,8 +119,7 @@ TEST_CASE("recordings export as .npy and CSV", "[sims][rollout]") {
   RolloutOptions ro;
   ro.steps = 25;
   const Recording rec = run_rollout(sim, c, ro);
-  const auto dir = std::filesystem::temp_directory_path() / "rcnav_sims_test_recording";
-  std::filesystem::remove_all(dir);
+  const auto dir = rcnav::test::unique_temp_path("sims_recording");
   rec.save_npy(dir);
   const auto dist = rcnav::npy::load(dir / "distance.npy");
   REQUIRE(dist.shape == std::vector<std::size_t>{25, 17});

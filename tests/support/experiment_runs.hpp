@@ -8,14 +8,14 @@
 
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
+#include "temp_paths.hpp"
 
 namespace rcnav::test {
 
-// An empty temporary folder named after the test file's `tag` and the run's `name`.
+// A temporary folder, not yet made, named after the test file's `tag` and the run's `name`,
+// unique to this process (temp_paths.hpp) and removed when it exits.
 inline std::filesystem::path fresh_dir(const std::string& tag, const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("rcnav_test_" + tag + "_" + name);
-  std::filesystem::remove_all(d);
-  return d;
+  return unique_temp_path(tag + "_" + name);
 }
 
 // Runs experiment `id` with the full protocol (so the overrides alone set the sizes), quietly.
