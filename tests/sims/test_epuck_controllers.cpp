@@ -82,7 +82,7 @@ TEST_CASE("the waypoint follower visits all 30 points of E2 on ODE physics", "[e
   WaypointFollower c(sim.options().model, w.nav.paths);
   c.reset(8);
   std::set<int> locations, rooms;
-  for (int t = 0; t < 20000; ++t) {
+  for (int t = 0; t < 80000 && locations.size() < 30; ++t) {  // about 9 laps of the ring
     sim.step(c.act(sim.sense()), false);
     locations.insert(w.geometry->location_at(sim.true_pose().position()));
     rooms.insert(w.geometry->room_at(sim.true_pose().position()));

@@ -2,8 +2,10 @@
 // navigation data, and clear errors for malformed files.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <set>
+#include <utility>
 
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/sims/epuck/route_supervisor.hpp"
@@ -81,10 +83,26 @@ TEST_CASE("E2: four rooms and 30 labelled points joined by paths", "[epuck][worl
       if (seen.insert(j).second) stack.push_back(j);
   }
   CHECK(seen.size() == 30);
+  // One way round: no path is usable both ways, and every point offers one or two ways on.
+  for (const auto& n : g.nodes) {
+    CHECK((n.next.size() == 1 || n.next.size() == 2));
+    for (int j : n.next) {
+      const auto& back = g.nodes[static_cast<std::size_t>(j)].next;
+      CHECK(std::find(back.begin(), back.end(), g.index(n.label)) == back.end());
+    }
+  }
   // Room 3 holds a branching point (a loop the robot may stay in).
   bool branch_in_3 = false;
-  for (const auto& n : g.nodes) branch_in_3 = branch_in_3 || (w.geometry->room_at(n.at) == 3 && n.next.size() >= 3);
+  for (const auto& n : g.nodes) branch_in_3 = branch_in_3 || (w.geometry->room_at(n.at) == 3 && n.next.size() == 2);
   CHECK(branch_in_3);
+  // No two rooms have the same size (equal rooms look alike to a robot going round the ring).
+  std::set<std::pair<double, double>> sizes;
+  for (const auto& r : w.map().rooms) {
+    const Box b = r.shape.bounds();
+    const double a = b.hi.x - b.lo.x, c = b.hi.y - b.lo.y;
+    sizes.insert({std::min(a, c), std::max(a, c)});
+  }
+  CHECK(sizes.size() == 4);
   check_room_for(w, Variant::Epuck2);
 }
 
