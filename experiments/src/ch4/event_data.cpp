@@ -1,63 +1,13 @@
 #include "ch4/event_data.hpp"
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <string>
 
+#include "ch4/epuck_data.hpp"
 #include "ch4/sinar_data.hpp"
 #include "rcnav/kernels/error.hpp"
-#include "rcnav/kernels/random.hpp"
-#include "rcnav/sims/epuck/drive.hpp"
-#include "rcnav/sims/epuck/sim.hpp"
-#include "rcnav/sims/epuck/waypoint.hpp"
-#include "rcnav/sims/epuck/worlds.hpp"
-#include "rcnav/sims/rollout.hpp"
 
 namespace rcnav::experiments::ch4 {
-namespace {
-
-sims::epuck::EpuckOptions epuck_from_config(const Config& config) {
-  sims::epuck::EpuckOptions o;
-  const std::string variant = config.string("robot.variant");
-  const auto v = sims::epuck::parse_variant(variant);
-  if (!v) throw InvalidArgument("robot.variant: '" + variant + "' is not an e-puck variant (epuck1 .. epuck4, turretA, real)");
-  o.model = sims::epuck::epuck_model(*v);
-  const std::string dynamics = config.string("robot.dynamics");
-  if (dynamics == "physics")
-    o.dynamics = sims::epuck::Dynamics::Physics;
-  else if (dynamics == "kinematic")
-    o.dynamics = sims::epuck::Dynamics::Kinematic;
-  else
-    throw InvalidArgument("robot.dynamics: '" + dynamics + "' is not physics or kinematic");
-  o.slip_noise = config.number_in("robot.slip_noise", 0.0, 1.0);
-  o.validate();
-  return o;
-}
-
-// 8 distance readings as sensed (noisy, in [0, 1]) and the 2 applied wheel speeds divided by
-// the largest |wheel speed| of the run, so they span [-1, 1] like the SINAR turn input (the
-// thesis does not say how it scaled its motor inputs; the motor limit of 1,000 steps/s is 4 to
-// 16 times the waypoint follower's speeds, which left those inputs near 0).
-MatrixXd epuck_inputs(const sims::Recording& rec, const sims::epuck::EpuckModel& model) {
-  const Index T = static_cast<Index>(rec.size()), n = rec.n_distance();
-  MatrixXd u(T, n + 2);
-  const auto& d = rec.distance();
-  const auto& a = rec.applied();
-  double top = 0.0;
-  for (Index t = 0; t < T; ++t) {
-    for (Index i = 0; i < n; ++i) u(t, i) = d[static_cast<std::size_t>(t * n + i)];
-    const sims::Action act{a[static_cast<std::size_t>(2 * t)], a[static_cast<std::size_t>(2 * t + 1)]};
-    const auto w = sims::epuck::action_to_wheels(model, act);
-    u(t, n) = w.left;
-    u(t, n + 1) = w.right;
-    top = std::max({top, std::abs(w.left), std::abs(w.right)});
-  }
-  if (top > 0.0) u.rightCols(2) /= top;
-  return u;
-}
-
-}  // namespace
 
 EventData record_event_data(const Config& config, std::uint64_t seed) {
   const std::string robot = config.string("world.robot");
@@ -75,19 +25,11 @@ EventData record_event_data(const Config& config, std::uint64_t seed) {
     inputs = sensor_inputs(rec, config.boolean("data.turn_input"), robot_from_config(config).max_turn_deg);
     out.stats = {{"collisions", rec.collisions()}, {"captures", rec.captures()}};
   } else if (robot == "epuck") {
-    const auto options = epuck_from_config(config);
-    const auto world = sims::epuck::load_epuck_world(config.string("world.map"));
-    if (world.nav.paths.empty())
-      throw InvalidArgument("world.map: '" + config.string("world.map") + "' has no waypoint paths (.nav.toml [paths])");
-    sims::epuck::EpuckSim sim(world.geometry, options, derive_seed(seed, {1}));
-    sims::epuck::WaypointFollower follower(options.model, world.nav.paths);
-    follower.reset(derive_seed(seed, {7}));
-    sims::RolloutOptions ro;
-    ro.steps = steps;
-    rec = sims::run_rollout(sim, follower, ro);
-    out.labels = event_labels(world.map());
-    inputs = epuck_inputs(rec, options.model);
-    out.stats = {{"collisions", rec.collisions()}, {"waypoints_reached", follower.reached()}};
+    auto run = record_epuck_run(config, seed, steps);
+    out.labels = event_labels(run.world.map());
+    inputs = std::move(run.inputs);
+    rec = std::move(run.recording);
+    out.stats = std::move(run.stats);
   } else {
     throw InvalidArgument("world.robot: '" + robot + "' is not sinar or epuck");
   }
