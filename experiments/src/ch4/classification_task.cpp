@@ -1,5 +1,6 @@
 #include "ch4/classification_task.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "rcnav/engine/classification.hpp"
@@ -44,12 +45,55 @@ ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, cons
   return classify_folds(esn, s, targets_rr, data.eval, folds, first_fold);
 }
 
+LeakComparison compare_leak(const engine::ReservoirSpec& with_leak, const ClassData& data, int folds, int first_fold,
+                            int reservoirs, int cv_reservoirs, std::uint64_t seed, Progress* progress) {
+  auto plain_spec = with_leak;
+  plain_spec.leak = 1.0;
+  plain_spec.pools.clear();
+  const auto n = static_cast<std::size_t>(reservoirs);
+  LeakComparison out;
+  out.plain.resize(n);
+  out.leak.resize(n);
+  out.cv.resize(static_cast<std::size_t>(cv_reservoirs));
+  out.cv_tp.resize(static_cast<std::size_t>(cv_reservoirs));
+  for_each_reservoir(2 * reservoirs, progress, [&](int task) {
+    const int r = task / 2;
+    const bool leaky = task % 2 == 1, all_blocks = leaky && r < cv_reservoirs;
+    auto spec = leaky ? with_leak : plain_spec;
+    spec.seed = reservoir_seed(seed, r);
+    auto o = run_classification(spec, data, folds, all_blocks ? 0 : first_fold);
+    if (all_blocks) {
+      out.cv[static_cast<std::size_t>(r)] = o.test_cr;
+      out.cv_tp[static_cast<std::size_t>(r)] = o.test_tp;
+      o = last_fold_only(std::move(o));
+    }
+    (leaky ? out.leak : out.plain)[static_cast<std::size_t>(r)] = std::move(o);
+  });
+  return out;
+}
+
 std::vector<int> predicted_labels(const MatrixXd& outputs, const std::vector<int>& labels) {
   const auto idx = engine::labels_from_one_vs_all(outputs);
   std::vector<int> out(idx.size(), 0);
   for (std::size_t t = 0; t < idx.size(); ++t)
     if (idx[t] >= 0) out[t] = labels[static_cast<std::size_t>(idx[t])];
   return out;
+}
+
+std::vector<long> steps_to_label_change(const std::vector<int>& labels) {
+  const long size = static_cast<long>(labels.size()), far = 2 * size + 2;
+  std::vector<long> d(labels.size(), far);
+  long last = -far;  // the latest change at or before t
+  for (long t = 0; t < size; ++t) {
+    if (t > 0 && labels[static_cast<std::size_t>(t)] != labels[static_cast<std::size_t>(t - 1)]) last = t;
+    d[static_cast<std::size_t>(t)] = t - last;
+  }
+  long next = size + far;  // the earliest change after t
+  for (long t = size - 1; t >= 0; --t) {
+    d[static_cast<std::size_t>(t)] = std::min(d[static_cast<std::size_t>(t)], next - t);
+    if (t > 0 && labels[static_cast<std::size_t>(t)] != labels[static_cast<std::size_t>(t - 1)]) next = t;
+  }
+  return d;
 }
 
 std::vector<int> true_labels(const MatrixXd& eval, const std::vector<int>& labels, Index begin, Index end) {

@@ -1,6 +1,8 @@
 #pragma once
-// A classification dataset of chapter 4 (events, locations) and one random reservoir's run
-// on it: generate the reservoir, harvest once, train and score the folds.
+// A classification dataset of chapter 4 (events, locations, rooms) and one random reservoir's
+// run on it: generate the reservoir, harvest once, train and score the folds; the leak
+// comparison of Table 4.7 over many reservoirs.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,8 +38,27 @@ ClassData make_class_data(MatrixXd inputs, const std::vector<int>& class_index, 
 ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, const ClassData& data, int folds,
                                          int first_fold);
 
+// The leak comparison of Table 4.7. Per random reservoir r (seed reservoir_seed(seed, r)), the
+// same random weights are run with the leak of `with_leak` (a scalar rate or neural pools) and
+// with no leak at all (alpha = 1, no pools: "resampling only"), folds first_fold..folds-1. The
+// leak runs of the first `cv_reservoirs` reservoirs are also scored on every block: their
+// all-block test CR goes to `cv` (and their per-class TP rates to `cv_tp`), their outcome is
+// still the held-out one (last_fold_only).
+// Parallel over reservoirs; the result does not depend on the schedule.
+struct LeakComparison {
+  std::vector<ClassificationOutcome> plain, leak;  // one per reservoir
+  std::vector<double> cv;                          // percent, one per cross-validated reservoir
+  std::vector<VectorXd> cv_tp;                     // percent per class, one per cross-validated reservoir
+};
+LeakComparison compare_leak(const engine::ReservoirSpec& with_leak, const ClassData& data, int folds, int first_fold,
+                            int reservoirs, int cv_reservoirs, std::uint64_t seed, Progress* progress);
+
 // Predicted label value per step from +-1 outputs (0 where no output wins).
 std::vector<int> predicted_labels(const MatrixXd& outputs, const std::vector<int>& labels);
+// Distance |s - t| in steps from every step s to the nearest change of `labels`, a change at t
+// meaning labels[t] != labels[t - 1]; larger than labels.size() everywhere when the labels
+// never change.
+std::vector<long> steps_to_label_change(const std::vector<int>& labels);
 // True label value per step of a row range of the eval targets.
 std::vector<int> true_labels(const MatrixXd& eval, const std::vector<int>& labels, Index begin, Index end);
 

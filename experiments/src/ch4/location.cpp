@@ -32,8 +32,6 @@ class LocationExperiment final : public Experiment {
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
     const auto leak_spec = reservoir_from_config(cfg);
-    auto plain_spec = leak_spec;
-    plain_spec.leak = 1.0;
     const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 1, 1000));
     const int first_fold = cfg.boolean("protocol.cross_validate") ? 0 : folds - 1;
     const int n = reservoir_count(c);
@@ -51,20 +49,10 @@ class LocationExperiment final : public Experiment {
     // scored on every block, their held-out result taken from the last one.
     const int cv_n =
         first_fold > 0 ? static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n)) : 0;
-    std::vector<double> cv(static_cast<std::size_t>(cv_n));
-    std::vector<ClassificationOutcome> leak(static_cast<std::size_t>(n)), plain(static_cast<std::size_t>(n));
-    for_each_reservoir(2 * n, c.progress, [&](int task) {
-      const int r = task / 2;
-      const bool with_leak = task % 2 == 1, all_blocks = with_leak && r < cv_n;
-      auto spec = with_leak ? leak_spec : plain_spec;
-      spec.seed = reservoir_seed(c.seed, r);
-      auto o = run_classification(spec, data, folds, all_blocks ? 0 : first_fold);
-      if (all_blocks) {
-        cv[static_cast<std::size_t>(r)] = o.test_cr;
-        o = last_fold_only(std::move(o));
-      }
-      (with_leak ? leak : plain)[static_cast<std::size_t>(r)] = std::move(o);
-    });
+    const auto runs = compare_leak(leak_spec, data, folds, first_fold, n, cv_n, c.seed, c.progress);
+    const auto& leak = runs.leak;
+    const auto& plain = runs.plain;
+    const auto& cv = runs.cv;
 
     ExperimentResult res;
     const std::string why = "our " + env_ + " map (layout, location centres) and its data controller (rcnav's " +

@@ -134,18 +134,18 @@ std::vector<int> class_indices(const std::vector<int>& labels, const std::vector
   return out;
 }
 
-std::vector<int> location_labels(const sims::MapSpec& spec) {
+namespace {
+template <class Items>
+std::vector<int> sorted_labels(const Items& items) {
   std::vector<int> l;
-  for (const auto& loc : spec.locations) l.push_back(loc.label);
+  for (const auto& item : items) l.push_back(item.label);
   std::sort(l.begin(), l.end());
   return l;
 }
+}  // namespace
 
-std::vector<int> event_labels(const sims::MapSpec& spec) {
-  std::vector<int> l;
-  for (const auto& e : spec.events) l.push_back(e.label);
-  std::sort(l.begin(), l.end());
-  return l;
-}
+std::vector<int> location_labels(const sims::MapSpec& spec) { return sorted_labels(spec.locations); }
+std::vector<int> event_labels(const sims::MapSpec& spec) { return sorted_labels(spec.events); }
+std::vector<int> room_labels(const sims::MapSpec& spec) { return sorted_labels(spec.rooms); }
 
 }  // namespace rcnav::experiments::ch4

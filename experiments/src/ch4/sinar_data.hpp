@@ -65,8 +65,9 @@ MatrixXd pose_targets(const sims::Recording& rec, double width, double height, d
 // values), kNoClass (-1) for a label not in it (e.g. 0 = no event).
 std::vector<int> class_indices(const std::vector<int>& labels, const std::vector<int>& classes);
 
-// The location labels of a map, sorted; the event labels of a map, sorted.
+// The location, event and room labels of a map, each sorted.
 std::vector<int> location_labels(const sims::MapSpec& spec);
 std::vector<int> event_labels(const sims::MapSpec& spec);
+std::vector<int> room_labels(const sims::MapSpec& spec);
 
 }  // namespace rcnav::experiments::ch4

@@ -29,7 +29,7 @@ const std::vector<CatalogueEntry>& catalogue() {
       {"ch4.loc.E2", 4, "location detection, 30 locations in E2 with 3 leak pools (Table 4.7)"},
       {"ch4.loc.E3", 4, "location detection, 34 locations in E3 (real e-puck stand-in)"},
       {"ch4.loc.noact", 4, "location detection without actuator inputs"},
-      {"ch4.room.E2", 4, "room detection in E2: CR and per-room TP"},
+      {"ch4.room.E2", 4, "room detection in E2: CR and per-room TP (Table 4.8)"},
       {"ch4.room.E3", 4, "room detection in E3"},
       {"ch4.kidnap.S6", 4, "recovery of the location prediction after kidnapping in S6 (Fig. 4.17)"},
       {"ch5.hrc.E4", 5, "hierarchical RC: localisation and navigation in E4"},

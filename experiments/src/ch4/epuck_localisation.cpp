@@ -1,0 +1,182 @@
+// ch4.loc.E2 and ch4.room.E2: location (the 30 labelled points) and room (4 rooms) detection
+// with the simulated e-puck 2 in E2 (thesis Sec. 4.4.3.2, 4.4.5; Tables 4.5 and 4.6, e-puck
+// column; Tables 4.7 and 4.8; Figs. 4.13 and 4.15). One recorded run of the waypoint follower
+// (epuck_data.hpp); per random reservoir, the same random weights are run once without leak
+// (alpha = 1, "no") and once with the three neural pools of the config ("yes(3)").
+// Split (unspecified in the thesis for E2): contiguous blocks, the last one held out for
+// testing; the first protocol.cv_reservoirs pooled reservoirs are also scored on every block.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include <fmt/format.h>
+
+#include "ch4/ch4_common.hpp"
+#include "ch4/classification_task.hpp"
+#include "ch4/epuck_data.hpp"
+#include "ch4/experiments.hpp"
+#include "ch4/figures.hpp"
+#include "ch4/sinar_data.hpp"
+#include "rcnav/experiments/configs.hpp"
+#include "rcnav/kernels/error.hpp"
+#include "rcnav/kernels/random.hpp"
+
+namespace rcnav::experiments::ch4 {
+namespace {
+
+enum class Target { Locations, Rooms };
+
+std::string pools_text(const engine::ReservoirSpec& spec) {
+  std::string rates;
+  for (const auto& p : spec.pools) rates += (rates.empty() ? "" : "/") + fmt::format("{}", p.rate);
+  return spec.pools.empty() ? fmt::format("leak {}", spec.leak) : fmt::format("{} pools, leak {}", spec.pools.size(), rates);
+}
+
+class EpuckLocalisation final : public Experiment {
+ public:
+  EpuckLocalisation(std::string id, Target target, std::string measures)
+      : id_(std::move(id)), target_(target), measures_(std::move(measures)) {}
+  std::string id() const override { return id_; }
+  int chapter() const override { return 4; }
+  std::string measures() const override { return measures_; }
+  std::string default_config() const override { return std::string(embedded_config(id_)); }
+
+  ExperimentResult run(const RunContext& c) const override {
+    const Config& cfg = c.config;
+    const auto leak_spec = reservoir_from_config(cfg);
+    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 2, 1000));
+    const int first_fold = cfg.boolean("protocol.cross_validate") ? 0 : folds - 1;
+    const int n = reservoir_count(c);
+    const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
+    const auto run = record_epuck_run(cfg, derive_seed(c.seed, {hash_name(id_), 1}), steps);
+    const auto& rec = run.recording;
+    const bool rooms = target_ == Target::Rooms;
+    const auto labels = rooms ? room_labels(run.world.map()) : location_labels(run.world.map());
+    if (labels.empty())
+      throw InvalidArgument("world.map: '" + cfg.string("world.map") + "' defines no " +
+                            (rooms ? "[[room]]" : "[[location]]"));
+    const auto& per_step = rooms ? rec.room() : rec.location();
+    const ClassData data =
+        make_class_data(run.inputs, class_indices(per_step, labels), labels, parse_relabel(cfg.string("targets.relabel")));
+    const int cv_n =
+        first_fold > 0 ? static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n)) : 0;
+    const auto runs = compare_leak(leak_spec, data, folds, first_fold, n, cv_n, c.seed, c.progress);
+
+    ExperimentResult res;
+    const std::string env = cfg.string("world.map");
+    const std::string why = "our " + env + " map (rooms, doors, the 30 points and their paths) and the waypoint "
+                            "speeds are re-creations of a figure the thesis does not publish";
+    const std::string pooled = pools_text(leak_spec);
+    const Stat no = add_cr_rows(res, id_, runs.plain, "leak no", cfg, rooms ? "" : "noleak", why);
+    const Stat yes = add_cr_rows(res, id_, runs.leak, "leak yes(" + std::to_string(leak_spec.pools.size()) + "), " + pooled,
+                                 cfg, "leak", why);
+    if (cv_n > 0) {
+      auto row = make_row(id_, fmt::format("test CR over all {} blocks (cross-validated, {}, first {} reservoirs)", folds,
+                                           pooled, cv_n),
+                          "%", stat_of(runs.cv), cfg, "thesis.test_cr_leak", "thesis.test_std_leak");
+      note_if_notable(row, why);
+      res.rows.push_back(row);
+    }
+    if (rooms) add_room_rows(res, runs, labels, cfg, why);
+    const std::string figure = rooms ? "Fig. 4.15" : "Fig. 4.13";
+    for (const bool leaky : {false, true}) {
+      if (rooms && !leaky) continue;  // Table 4.8 and Fig. 4.15: the pooled reservoir only
+      const auto& o = (leaky ? runs.leak : runs.plain)[0];
+      auto row = make_row(id_,
+                          fmt::format("single-run test CR ({}{}, {})", figure, rooms ? "" : (leaky ? "(b)" : "(a)"),
+                                      leaky ? pooled : "leak no"),
+                          "%", {o.test_cr, NAN, 1}, cfg, leaky ? "thesis.single_run_cr_leak" : "thesis.single_run_cr_noleak");
+      note_if_notable(row, why);
+      res.rows.push_back(row);
+      const auto& f = o.folds.back();
+      const auto truth = true_labels(data.eval, labels, f.test.begin, f.test.end);
+      const auto pred = predicted_labels(o.last_outputs, labels);
+      const std::string file = rooms ? "fig4_15_rooms_" + env + ".svg"
+                                     : fmt::format("fig4_13{}_locations_{}.svg", leaky ? "b" : "a", env);
+      label_time_plot(fmt::format("{}: {} detection in {} (test, reservoir 0, {}: {:.1f} %)", figure,
+                                  rooms ? "room" : "location", env, leaky ? pooled : "no leak", o.test_cr),
+                      rooms ? "room" : "location", truth, pred, leak_spec.downsample, f.test.begin)
+          .save((c.out_dir / file).string());
+      res.figures.push_back({file, figure + ": actual (grey) vs predicted " + (rooms ? "room" : "location") +
+                                       " (black; red = wrong), " + (leaky ? pooled : "no leak")});
+      if (rooms) add_transition_claim(res, per_step, truth, pred, f.test.begin, cfg);
+    }
+    if (!rooms)
+      res.claims.push_back({"3 leak pools help location detection (" + env + ")", yes.mean > no.mean,
+                            fmt::format("test CR {:.1f} % with {} vs {:.1f} % without leak ({} reservoirs; thesis: "
+                                        "at least 6 points better)",
+                                        yes.mean, pooled, no.mean, yes.n)});
+
+    nlohmann::json counts = nlohmann::json::object();
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      counts[std::to_string(labels[k])] = (data.eval.col(static_cast<Index>(k)).array() > 0).count();
+    std::vector<double> per_reservoir;
+    for (const auto& o : runs.leak) per_reservoir.push_back(o.test_cr);
+    res.details = {{"steps", steps},
+                   {rooms ? "room_steps" : "location_steps", counts},
+                   {"run", run.stats},
+                   {"test_cr_per_reservoir", per_reservoir}};
+    return res;
+  }
+
+ private:
+  // Table 4.8: the per-room true-positive rates (2.27) of the pooled reservoirs on the held-out
+  // block (a room the block does not visit gives no rate: n = 0) and, where cross-validated,
+  // over all blocks.
+  void add_room_rows(ExperimentResult& res, const LeakComparison& runs, const std::vector<int>& labels,
+                     const Config& cfg, const std::string& why) const {
+    const auto thesis_tp = cfg.numbers("thesis.room_tp");
+    const auto rows = [&](const std::string& suffix, const auto& tp_of, std::size_t count) {
+      for (std::size_t k = 0; k < labels.size(); ++k) {
+        std::vector<double> tp;
+        for (std::size_t r = 0; r < count; ++r) tp.push_back(tp_of(r)(static_cast<Index>(k)));
+        auto row = make_row(id_, "test TP room " + std::to_string(labels[k]) + suffix, "%", stat_of(tp), cfg, "");
+        if (k < thesis_tp.size()) row.thesis = thesis_tp[k];
+        note_if_notable(row, why);
+        res.rows.push_back(row);
+      }
+    };
+    rows("", [&](std::size_t r) -> const VectorXd& { return runs.leak[r].test_tp; }, runs.leak.size());
+    if (!runs.cv_tp.empty())
+      rows(" (all blocks, cross-validated)", [&](std::size_t r) -> const VectorXd& { return runs.cv_tp[r]; },
+           runs.cv_tp.size());
+  }
+
+  // The thesis: "most of [the mispredictions] are at the transitions between rooms". Passes
+  // when more than half of the wrong test steps lie within scoring.transition_window steps of
+  // a true room change (the share of all test steps there is given beside it).
+  void add_transition_claim(ExperimentResult& res, const std::vector<int>& rooms, const std::vector<int>& truth,
+                            const std::vector<int>& pred, Index begin, const Config& cfg) const {
+    const long window = static_cast<long>(cfg.integer_in("scoring.transition_window", 1, 1'000'000));
+    const auto near = steps_to_label_change(rooms);
+    std::size_t wrong = 0, wrong_near = 0, all_near = 0;
+    for (std::size_t t = 0; t < truth.size(); ++t) {
+      const bool is_near = near[static_cast<std::size_t>(begin) + t] <= window;
+      all_near += is_near;
+      if (pred[t] != truth[t]) ++wrong, wrong_near += is_near;
+    }
+    const double share = wrong > 0 ? 100.0 * static_cast<double>(wrong_near) / static_cast<double>(wrong) : 0.0;
+    const double base = truth.empty() ? 0.0 : 100.0 * static_cast<double>(all_near) / static_cast<double>(truth.size());
+    res.claims.push_back({"most room errors fall at room transitions", wrong == 0 || 2 * wrong_near > wrong,
+                          wrong == 0 ? std::string("no wrong test step (reservoir 0)") : fmt::format("{:.1f} % of the {} wrong test steps lie within {} steps of a room change, "
+                                      "where {:.1f} % of all test steps lie (reservoir 0)",
+                                      share, wrong, window, base)});
+  }
+
+  std::string id_;
+  Target target_;
+  std::string measures_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Experiment> make_location_e2() {
+  return std::make_shared<EpuckLocalisation>("ch4.loc.E2", Target::Locations,
+                                             "location detection, 30 locations in E2 with 3 leak pools (Table 4.7)");
+}
+std::shared_ptr<const Experiment> make_room_e2() {
+  return std::make_shared<EpuckLocalisation>("ch4.room.E2", Target::Rooms,
+                                             "room detection in E2: CR and per-room TP (Table 4.8)");
+}
+
+}  // namespace rcnav::experiments::ch4
