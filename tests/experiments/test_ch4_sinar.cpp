@@ -59,7 +59,7 @@ void check_rows(const RunSummary& s) {
 TEST_CASE("every chapter 4 SINAR experiment is registered with its config", "[ch4]") {
   register_builtin_experiments();
   for (const char* id : {"ch4.event.sinar", "ch4.event.epuck", "ch4.event.epuck.dtsweep", "ch4.resample-vs-size", "ch4.pose.S4", "ch4.pose.S5", "ch4.loc.S6",
-                         "ch4.loc.S6mov", "ch4.loc.S7", "ch4.loc.E2", "ch4.loc.noact", "ch4.room.E2", "ch4.kidnap.S6"}) {
+                         "ch4.loc.S6mov", "ch4.loc.S7", "ch4.loc.E2", "ch4.loc.E3", "ch4.loc.noact", "ch4.room.E2", "ch4.room.E3", "ch4.kidnap.S6"}) {
     INFO(id);
     const auto e = find_experiment(id);
     REQUIRE(e != nullptr);

@@ -8,6 +8,7 @@
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/sims/epuck/drive.hpp"
 #include "rcnav/sims/epuck/sim.hpp"
+#include "rcnav/sims/epuck/wall_follower.hpp"
 #include "rcnav/sims/epuck/waypoint.hpp"
 #include "rcnav/sims/rollout.hpp"
 
@@ -58,18 +59,32 @@ MatrixXd epuck_inputs(const sims::Recording& rec, const sims::epuck::EpuckModel&
 
 EpuckRun record_epuck_run(const Config& config, std::uint64_t seed, std::int64_t steps) {
   const auto options = epuck_from_config(config);
+  const std::string kind = config.has("controller.kind") ? config.string("controller.kind") : "waypoint";
   EpuckRun out;
   out.world = sims::epuck::load_epuck_world(config.string("world.map"));
-  if (out.world.nav.paths.empty())
-    throw InvalidArgument("world.map: '" + config.string("world.map") + "' has no waypoint paths (.nav.toml [paths])");
   sims::epuck::EpuckSim sim(out.world.geometry, options, derive_seed(seed, {1}));
-  sims::epuck::WaypointFollower follower(options.model, out.world.nav.paths);
-  follower.reset(derive_seed(seed, {7}));
   sims::RolloutOptions ro;
   ro.steps = steps;
-  out.recording = sims::run_rollout(sim, follower, ro);
+  if (kind == "waypoint") {
+    if (out.world.nav.paths.empty())
+      throw InvalidArgument("world.map: '" + config.string("world.map") + "' has no waypoint paths (.nav.toml [paths])");
+    sims::epuck::WaypointFollower follower(options.model, out.world.nav.paths);
+    follower.reset(derive_seed(seed, {7}));
+    out.recording = sims::run_rollout(sim, follower, ro);
+    out.stats = {{"collisions", out.recording.collisions()}, {"waypoints_reached", follower.reached()}};
+  } else if (kind == "wall_follower") {
+    sims::epuck::WallFollowerOptions wo;
+    wo.tau = config.number_in("controller.tau", 0.0, 1.0);
+    sims::epuck::WallFollower follower(options.model, wo);
+    follower.reset(derive_seed(seed, {7}));
+    out.recording = sims::run_rollout(sim, follower, ro);
+    out.stats = {{"collisions", out.recording.collisions()}, {"side_switches", follower.switches()}};
+  } else {
+    throw InvalidArgument("controller.kind: '" + kind + "' is not waypoint or wall_follower");
+  }
   out.inputs = epuck_inputs(out.recording, options.model);
-  out.stats = {{"collisions", out.recording.collisions()}, {"waypoints_reached", follower.reached()}};
+  if (config.has("data.motor_inputs") && !config.boolean("data.motor_inputs"))
+    out.inputs = MatrixXd(out.inputs.leftCols(out.inputs.cols() - 2));
   return out;
 }
 

@@ -1,10 +1,13 @@
-// ch4.loc.E2 and ch4.room.E2: location (the 30 labelled points) and room (4 rooms) detection
-// with the simulated e-puck 2 in E2 (thesis Sec. 4.4.3.2, 4.4.5; Tables 4.5 and 4.6, e-puck
-// column; Tables 4.7 and 4.8; Figs. 4.13 and 4.15). One recorded run of the waypoint follower
-// (epuck_data.hpp); per random reservoir, the same random weights are run once without leak
-// (alpha = 1, "no") and once with the three neural pools of the config ("yes(3)").
-// Split (unspecified in the thesis for E2): contiguous blocks, the last one held out for
-// testing; the first protocol.cv_reservoirs pooled reservoirs are also scored on every block.
+// ch4.loc.E2, ch4.room.E2, ch4.loc.E3, ch4.room.E3: location (E2: the 30 labelled points; E3:
+// 34 locations) and room (4 rooms; E3: 3 rooms + the corridor) detection with the simulated
+// e-puck 2 in E2 and rcnav's real e-puck stand-in in E3 (thesis Sec. 4.4.3, 4.4.5; Tables 4.5
+// and 4.6; Tables 4.7 and 4.8; Figs. 4.13-4.16). One recorded run of the data controller
+// (epuck_data.hpp: the waypoint follower in E2, the wall follower in E3); per random
+// reservoir, the same random weights are run once without leak (alpha = 1, "no") and once
+// with the three neural pools of the config ("yes(3)").
+// Split (unspecified in the thesis except E3 rooms, 7/8 train): contiguous blocks, the last one
+// held out for testing; the first protocol.cv_reservoirs pooled reservoirs are also scored on
+// every block.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -26,6 +29,21 @@ namespace {
 
 enum class Target { Locations, Rooms };
 
+// The thesis's single-run figures: one for the reservoir without leak (empty: none) and one
+// for the pooled reservoir, e.g. "Fig. 4.13(a)", "Fig. 4.13(b)".
+struct Figures {
+  std::string plain, leak;
+};
+
+// "Fig. 4.13(b)" -> "fig4_13b"
+std::string figure_file_stem(const std::string& figure) {
+  std::string out = "fig";
+  for (char ch : figure.substr(figure.find(' ') + 1))
+    if (ch == '.') out += '_';
+    else if (ch != '(' && ch != ')') out += ch;
+  return out;
+}
+
 std::string pools_text(const engine::ReservoirSpec& spec) {
   std::string rates;
   for (const auto& p : spec.pools) rates += (rates.empty() ? "" : "/") + fmt::format("{}", p.rate);
@@ -34,8 +52,9 @@ std::string pools_text(const engine::ReservoirSpec& spec) {
 
 class EpuckLocalisation final : public Experiment {
  public:
-  EpuckLocalisation(std::string id, Target target, std::string measures)
-      : id_(std::move(id)), target_(target), measures_(std::move(measures)) {}
+  EpuckLocalisation(std::string id, Target target, Figures figures, std::string why, std::string measures)
+      : id_(std::move(id)), target_(target), figures_(std::move(figures)), why_(std::move(why)),
+        measures_(std::move(measures)) {}
   std::string id() const override { return id_; }
   int chapter() const override { return 4; }
   std::string measures() const override { return measures_; }
@@ -64,8 +83,7 @@ class EpuckLocalisation final : public Experiment {
 
     ExperimentResult res;
     const std::string env = cfg.string("world.map");
-    const std::string why = "our " + env + " map (rooms, doors, the 30 points and their paths) and the waypoint "
-                            "speeds are re-creations of a figure the thesis does not publish";
+    const std::string& why = why_;
     const std::string pooled = pools_text(leak_spec);
     const Stat no = add_cr_rows(res, id_, runs.plain, "leak no", cfg, rooms ? "" : "noleak", why);
     const Stat yes = add_cr_rows(res, id_, runs.leak, "leak yes(" + std::to_string(leak_spec.pools.size()) + "), " + pooled,
@@ -78,34 +96,31 @@ class EpuckLocalisation final : public Experiment {
       res.rows.push_back(row);
     }
     if (rooms) add_room_rows(res, runs, labels, cfg, why);
-    const std::string figure = rooms ? "Fig. 4.15" : "Fig. 4.13";
     for (const bool leaky : {false, true}) {
-      if (rooms && !leaky) continue;  // Table 4.8 and Fig. 4.15: the pooled reservoir only
+      const std::string& figure = leaky ? figures_.leak : figures_.plain;
+      if (figure.empty()) continue;
       const auto& o = (leaky ? runs.leak : runs.plain)[0];
-      auto row = make_row(id_,
-                          fmt::format("single-run test CR ({}{}, {})", figure, rooms ? "" : (leaky ? "(b)" : "(a)"),
-                                      leaky ? pooled : "leak no"),
-                          "%", {o.test_cr, NAN, 1}, cfg, leaky ? "thesis.single_run_cr_leak" : "thesis.single_run_cr_noleak");
+      auto row = make_row(id_, fmt::format("single-run test CR ({}, {})", figure, leaky ? pooled : "leak no"), "%",
+                          {o.test_cr, NAN, 1}, cfg, leaky ? "thesis.single_run_cr_leak" : "thesis.single_run_cr_noleak");
       note_if_notable(row, why);
       res.rows.push_back(row);
       const auto& f = o.folds.back();
       const auto truth = true_labels(data.eval, labels, f.test.begin, f.test.end);
       const auto pred = predicted_labels(o.last_outputs, labels);
-      const std::string file = rooms ? "fig4_15_rooms_" + env + ".svg"
-                                     : fmt::format("fig4_13{}_locations_{}.svg", leaky ? "b" : "a", env);
-      label_time_plot(fmt::format("{}: {} detection in {} (test, reservoir 0, {}: {:.1f} %)", figure,
-                                  rooms ? "room" : "location", env, leaky ? pooled : "no leak", o.test_cr),
-                      rooms ? "room" : "location", truth, pred, leak_spec.downsample, f.test.begin)
+      const std::string what = rooms ? "room" : "location";
+      const std::string file = figure_file_stem(figure) + "_" + what + "s_" + env + ".svg";
+      label_time_plot(fmt::format("{}: {} detection in {} (test, reservoir 0, {}: {:.1f} %)", figure, what, env,
+                                  leaky ? pooled : "no leak", o.test_cr),
+                      what, truth, pred, leak_spec.downsample, f.test.begin)
           .save((c.out_dir / file).string());
-      res.figures.push_back({file, figure + ": actual (grey) vs predicted " + (rooms ? "room" : "location") +
-                                       " (black; red = wrong), " + (leaky ? pooled : "no leak")});
-      if (rooms) add_transition_claim(res, per_step, truth, pred, f.test.begin, cfg);
+      res.figures.push_back({file, figure + ": actual (grey) vs predicted " + what + " (black; red = wrong), " +
+                                       (leaky ? pooled : "no leak")});
+      if (rooms && leaky) add_transition_claim(res, per_step, truth, pred, f.test.begin, cfg);
     }
     if (!rooms)
-      res.claims.push_back({"3 leak pools help location detection (" + env + ")", yes.mean > no.mean,
-                            fmt::format("test CR {:.1f} % with {} vs {:.1f} % without leak ({} reservoirs; thesis: "
-                                        "at least 6 points better)",
-                                        yes.mean, pooled, no.mean, yes.n)});
+      res.claims.push_back({"leak pools help location detection (" + env + ")", yes.mean > no.mean,
+                            fmt::format("test CR {:.1f} % with {} vs {:.1f} % without leak ({} reservoirs)", yes.mean,
+                                        pooled, no.mean, yes.n)});
 
     nlohmann::json counts = nlohmann::json::object();
     for (std::size_t k = 0; k < labels.size(); ++k)
@@ -113,6 +128,7 @@ class EpuckLocalisation final : public Experiment {
     std::vector<double> per_reservoir;
     for (const auto& o : runs.leak) per_reservoir.push_back(o.test_cr);
     res.details = {{"steps", steps},
+                   {"inputs", data.inputs.cols()},
                    {rooms ? "room_steps" : "location_steps", counts},
                    {"run", run.stats},
                    {"test_cr_per_reservoir", per_reservoir}};
@@ -125,7 +141,7 @@ class EpuckLocalisation final : public Experiment {
   // over all blocks.
   void add_room_rows(ExperimentResult& res, const LeakComparison& runs, const std::vector<int>& labels,
                      const Config& cfg, const std::string& why) const {
-    const auto thesis_tp = cfg.numbers("thesis.room_tp");
+    const auto thesis_tp = cfg.has("thesis.room_tp") ? cfg.numbers("thesis.room_tp") : std::vector<double>{};
     const auto rows = [&](const std::string& suffix, const auto& tp_of, std::size_t count) {
       for (std::size_t k = 0; k < labels.size(); ++k) {
         std::vector<double> tp;
@@ -144,7 +160,8 @@ class EpuckLocalisation final : public Experiment {
 
   // The thesis: "most of [the mispredictions] are at the transitions between rooms". Passes
   // when more than half of the wrong test steps lie within scoring.transition_window steps of
-  // a true room change (the share of all test steps there is given beside it).
+  // a true room change and the errors gather there: a larger share of the wrong steps than of
+  // all test steps lies in those windows.
   void add_transition_claim(ExperimentResult& res, const std::vector<int>& rooms, const std::vector<int>& truth,
                             const std::vector<int>& pred, Index begin, const Config& cfg) const {
     const long window = static_cast<long>(cfg.integer_in("scoring.transition_window", 1, 1'000'000));
@@ -157,7 +174,7 @@ class EpuckLocalisation final : public Experiment {
     }
     const double share = wrong > 0 ? 100.0 * static_cast<double>(wrong_near) / static_cast<double>(wrong) : 0.0;
     const double base = truth.empty() ? 0.0 : 100.0 * static_cast<double>(all_near) / static_cast<double>(truth.size());
-    res.claims.push_back({"most room errors fall at room transitions", wrong == 0 || 2 * wrong_near > wrong,
+    res.claims.push_back({"most room errors fall at room transitions", wrong == 0 || (2 * wrong_near > wrong && share > base),
                           wrong == 0 ? std::string("no wrong test step (reservoir 0)") : fmt::format("{:.1f} % of the {} wrong test steps lie within {} steps of a room change, "
                                       "where {:.1f} % of all test steps lie (reservoir 0)",
                                       share, wrong, window, base)});
@@ -165,18 +182,34 @@ class EpuckLocalisation final : public Experiment {
 
   std::string id_;
   Target target_;
-  std::string measures_;
+  Figures figures_;
+  std::string why_, measures_;
 };
 
 }  // namespace
 
+constexpr const char* kWhyE2 =
+    "our E2 map (rooms, doors, the 30 points and their paths) and the waypoint speeds are re-creations of a "
+    "figure the thesis does not publish";
+constexpr const char* kWhyE3 =
+    "our E3 map (rooms, corridor, the 34 location centres) and wall follower re-create a figure and a controller "
+    "the thesis does not publish, and rcnav's real e-puck is a simulated stand-in for the robot";
+
 std::shared_ptr<const Experiment> make_location_e2() {
-  return std::make_shared<EpuckLocalisation>("ch4.loc.E2", Target::Locations,
-                                             "location detection, 30 locations in E2 with 3 leak pools (Table 4.7)");
+  return std::make_shared<EpuckLocalisation>("ch4.loc.E2", Target::Locations, Figures{"Fig. 4.13(a)", "Fig. 4.13(b)"},
+                                             kWhyE2, "location detection, 30 locations in E2 with 3 leak pools (Table 4.7)");
+}
+std::shared_ptr<const Experiment> make_location_e3() {
+  return std::make_shared<EpuckLocalisation>("ch4.loc.E3", Target::Locations, Figures{"", "Fig. 4.14"}, kWhyE3,
+                                             "location detection, 34 locations in E3 (real e-puck stand-in)");
 }
 std::shared_ptr<const Experiment> make_room_e2() {
-  return std::make_shared<EpuckLocalisation>("ch4.room.E2", Target::Rooms,
+  return std::make_shared<EpuckLocalisation>("ch4.room.E2", Target::Rooms, Figures{"", "Fig. 4.15"}, kWhyE2,
                                              "room detection in E2: CR and per-room TP (Table 4.8)");
+}
+std::shared_ptr<const Experiment> make_room_e3() {
+  return std::make_shared<EpuckLocalisation>("ch4.room.E3", Target::Rooms, Figures{"", "Fig. 4.16"}, kWhyE3,
+                                             "room detection in E3 (real e-puck stand-in, Table 4.8)");
 }
 
 }  // namespace rcnav::experiments::ch4

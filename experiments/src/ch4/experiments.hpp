@@ -16,8 +16,10 @@ std::shared_ptr<const Experiment> make_location_s6();        // ch4.loc.S6
 std::shared_ptr<const Experiment> make_location_s6mov();     // ch4.loc.S6mov
 std::shared_ptr<const Experiment> make_location_s7();        // ch4.loc.S7
 std::shared_ptr<const Experiment> make_location_e2();        // ch4.loc.E2
+std::shared_ptr<const Experiment> make_location_e3();        // ch4.loc.E3
 std::shared_ptr<const Experiment> make_location_noact();     // ch4.loc.noact
 std::shared_ptr<const Experiment> make_room_e2();            // ch4.room.E2
+std::shared_ptr<const Experiment> make_room_e3();            // ch4.room.E3
 std::shared_ptr<const Experiment> make_kidnap_s6();          // ch4.kidnap.S6
 
 }  // namespace rcnav::experiments::ch4

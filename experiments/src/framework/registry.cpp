@@ -30,7 +30,7 @@ const std::vector<CatalogueEntry>& catalogue() {
       {"ch4.loc.E3", 4, "location detection, 34 locations in E3 (real e-puck stand-in)"},
       {"ch4.loc.noact", 4, "location detection without actuator inputs"},
       {"ch4.room.E2", 4, "room detection in E2: CR and per-room TP (Table 4.8)"},
-      {"ch4.room.E3", 4, "room detection in E3"},
+      {"ch4.room.E3", 4, "room detection in E3 (real e-puck stand-in, Table 4.8)"},
       {"ch4.kidnap.S6", 4, "recovery of the location prediction after kidnapping in S6 (Fig. 4.17)"},
       {"ch5.hrc.E4", 5, "hierarchical RC: localisation and navigation in E4"},
       {"ch5.hrc.E5", 5, "hierarchical RC: localisation and navigation in E5"},

@@ -1,4 +1,5 @@
-// Chapter 4 localisation with the simulated e-puck 2 in E2 (ch4.loc.E2, ch4.room.E2): a tiny
+// Chapter 4 localisation with the e-puck: the simulated e-puck 2 in E2 (ch4.loc.E2,
+// ch4.room.E2) and the real e-puck stand-in in E3 (ch4.loc.E3, ch4.room.E3). A tiny
 // configuration of each runs end to end on ODE physics with the right rows, claims and
 // figures; the leak comparison equals separate runs of the same weights; the distance to a
 // label change against a hand-computed case; bad configs fail with clear errors.
@@ -31,7 +32,7 @@ const std::vector<std::string> kTiny = {"data.steps=9000",       "reservoir.size
 RunSummary run_tiny(const std::string& id, std::vector<std::string> extra = {}) {
   auto o = kTiny;
   o.insert(o.end(), extra.begin(), extra.end());
-  return rcnav::test::run_with(id, o, rcnav::test::fresh_dir("ch4_e2", id));
+  return rcnav::test::run_with(id, o, rcnav::test::fresh_dir("ch4_epuck", id));
 }
 
 double sum_of_counts(const nlohmann::json& counts) {
@@ -46,9 +47,8 @@ void check_common(const RunSummary& s) {
     if (std::isfinite(row.rcnav_mean)) REQUIRE((row.rcnav_mean >= 0.0 && row.rcnav_mean <= 100.0));
   }
   REQUIRE(row_named(s, "test CR (leak no)").n == 2);
-  REQUIRE(row_named(s, "test CR (leak yes(3), 3 pools, leak 0.05/0.8/1)").n == 2);
+  REQUIRE(row_named(s, "test CR (leak yes(3), 3 pools, leak ").n == 2);
   REQUIRE(row_named(s, "test CR over all 3 blocks").n == 1);
-  REQUIRE(s.result.details["run"]["collisions"].get<int>() == 0);
   for (const auto& f : s.result.figures) REQUIRE(fs::file_size(s.out_dir / f.file) > 200);
 }
 
@@ -66,6 +66,8 @@ TEST_CASE("ch4.loc.E2 runs end to end in E2 and compares no leak with 3 leak poo
   // Every step has a location label (the nearest of the 30 points).
   REQUIRE(s.result.details["location_steps"].size() == 30);
   REQUIRE(sum_of_counts(s.result.details["location_steps"]) == 9000);
+  REQUIRE(s.result.details["inputs"].get<int>() == 10);  // 8 sensors + 2 wheel speeds
+  REQUIRE(s.result.details["run"]["collisions"].get<int>() == 0);  // the waypoint follower keeps off the walls
 }
 
 TEST_CASE("ch4.room.E2 gives the per-room rates of Table 4.8 and checks where the errors fall", "[ch4][epuck]") {
@@ -80,6 +82,24 @@ TEST_CASE("ch4.room.E2 gives the per-room rates of Table 4.8 and checks where th
   REQUIRE(s.result.claims.size() == 1);
   REQUIRE(s.result.claims[0].text == "most room errors fall at room transitions");
   REQUIRE(sum_of_counts(s.result.details["room_steps"]) == 9000);
+}
+
+TEST_CASE("ch4.loc.E3 and ch4.room.E3 run the wall-following real e-puck stand-in on its 8 sensors", "[ch4][epuck]") {
+  const std::vector<std::string> e3 = {"data.steps=3000", "reservoir.warmup=50"};
+  const auto loc = run_tiny("ch4.loc.E3", e3);
+  check_common(loc);
+  REQUIRE(row_named(loc, "test CR (leak yes(3), 3 pools, leak 0.005/0.01/0.2)").thesis.value() == Approx(83.3));
+  REQUIRE(loc.result.details["location_steps"].size() == 34);
+  REQUIRE(sum_of_counts(loc.result.details["location_steps"]) == 3000);
+  REQUIRE(loc.result.details["run"]["side_switches"].get<int>() >= 0);
+  REQUIRE(loc.result.figures.size() == 1);  // Fig. 4.14
+  const auto room = run_tiny("ch4.room.E3", e3);
+  REQUIRE(row_named(room, "single-run test CR (Fig. 4.16").thesis.value() == Approx(98.1));
+  REQUIRE(room.result.details["room_steps"].size() == 4);
+  REQUIRE_FALSE(row_named(room, "test TP room 1").thesis.has_value());  // Table 4.8 gives none for E3
+  REQUIRE(loc.result.details["inputs"].get<int>() == 8);  // the 8 distance sensors alone (n_i = 8)
+  REQUIRE_THROWS_WITH(run_tiny("ch4.loc.E3", {"data.steps=3000", "controller.kind=\"drunk\""}),
+                      Catch::Contains("controller.kind") && Catch::Contains("drunk"));
 }
 
 TEST_CASE("the leak comparison runs the same weights with and without leak", "[ch4]") {
