@@ -80,7 +80,7 @@ TEST_CASE("ch4.room.E2 gives the per-room rates of Table 4.8 and checks where th
   REQUIRE(row_named(s, "single-run test CR (Fig. 4.15").thesis.value() == Approx(93.6));
   REQUIRE(s.result.figures.size() == 1);
   REQUIRE(s.result.claims.size() == 1);
-  REQUIRE(s.result.claims[0].text == "most room errors fall at room transitions");
+  REQUIRE(s.result.claims[0].text == "most room errors fall at room transitions (E2)");
   REQUIRE(sum_of_counts(s.result.details["room_steps"]) == 9000);
 }
 

@@ -119,8 +119,8 @@ class EpuckLocalisation final : public Experiment {
     }
     if (!rooms)
       res.claims.push_back({"leak pools help location detection (" + env + ")", yes.mean > no.mean,
-                            fmt::format("test CR {:.1f} % with {} vs {:.1f} % without leak ({} reservoirs)", yes.mean,
-                                        pooled, no.mean, yes.n)});
+                            fmt::format("test CR {:.1f} % with {} vs {:.1f} % without leak ({} reservoir{})", yes.mean,
+                                        pooled, no.mean, yes.n, yes.n == 1 ? "" : "s")});
 
     nlohmann::json counts = nlohmann::json::object();
     for (std::size_t k = 0; k < labels.size(); ++k)
@@ -174,7 +174,7 @@ class EpuckLocalisation final : public Experiment {
     }
     const double share = wrong > 0 ? 100.0 * static_cast<double>(wrong_near) / static_cast<double>(wrong) : 0.0;
     const double base = truth.empty() ? 0.0 : 100.0 * static_cast<double>(all_near) / static_cast<double>(truth.size());
-    res.claims.push_back({"most room errors fall at room transitions", wrong == 0 || (2 * wrong_near > wrong && share > base),
+    res.claims.push_back({"most room errors fall at room transitions (" + cfg.string("world.map") + ")", wrong == 0 || (2 * wrong_near > wrong && share > base),
                           wrong == 0 ? std::string("no wrong test step (reservoir 0)") : fmt::format("{:.1f} % of the {} wrong test steps lie within {} steps of a room change, "
                                       "where {:.1f} % of all test steps lie (reservoir 0)",
                                       share, wrong, window, base)});
