@@ -122,7 +122,7 @@ TEST_CASE("the leak comparison runs the same weights with and without leak", "[c
   pooled.output_function = rcnav::engine::OutputFunction::Wta;
   pooled.pools = {{0.5, 0, 0.1}, {0.5, 0, 1.0}};
   const std::uint64_t seed = 99;
-  const auto runs = ch4::compare_leak(pooled, data, 3, 2, 2, 1, seed, nullptr);
+  const auto runs = ch4::compare_leak(pooled, data, {3, 2, 1}, 2, seed, nullptr);
   REQUIRE(runs.plain.size() == 2);
   REQUIRE(runs.cv.size() == 1);
   for (int r = 0; r < 2; ++r) {

@@ -45,8 +45,18 @@ ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, cons
   return classify_folds(esn, s, targets_rr, data.eval, folds, first_fold);
 }
 
-LeakComparison compare_leak(const engine::ReservoirSpec& with_leak, const ClassData& data, int folds, int first_fold,
-                            int reservoirs, int cv_reservoirs, std::uint64_t seed, Progress* progress) {
+BlockProtocol block_protocol(const Config& config, int reservoirs) {
+  BlockProtocol b;
+  b.folds = static_cast<int>(config.integer_in("protocol.folds", 2, 1000));
+  b.first_fold = config.boolean("protocol.cross_validate") ? 0 : b.folds - 1;
+  if (b.first_fold > 0)
+    b.cv_reservoirs = static_cast<int>(std::min<std::int64_t>(config.integer_in("protocol.cv_reservoirs", 0, 1000), reservoirs));
+  return b;
+}
+
+LeakComparison compare_leak(const engine::ReservoirSpec& with_leak, const ClassData& data, const BlockProtocol& blocks,
+                            int reservoirs, std::uint64_t seed, Progress* progress) {
+  const int cv_reservoirs = blocks.cv_reservoirs;
   auto plain_spec = with_leak;
   plain_spec.leak = 1.0;
   plain_spec.pools.clear();
@@ -61,7 +71,7 @@ LeakComparison compare_leak(const engine::ReservoirSpec& with_leak, const ClassD
     const bool leaky = task % 2 == 1, all_blocks = leaky && r < cv_reservoirs;
     auto spec = leaky ? with_leak : plain_spec;
     spec.seed = reservoir_seed(seed, r);
-    auto o = run_classification(spec, data, folds, all_blocks ? 0 : first_fold);
+    auto o = run_classification(spec, data, blocks.folds, all_blocks ? 0 : blocks.first_fold);
     if (all_blocks) {
       out.cv[static_cast<std::size_t>(r)] = o.test_cr;
       out.cv_tp[static_cast<std::size_t>(r)] = o.test_tp;

@@ -38,10 +38,21 @@ ClassData make_class_data(MatrixXd inputs, const std::vector<int>& class_index, 
 ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, const ClassData& data, int folds,
                                          int first_fold);
 
+// The block protocol of the location and room experiments (the thesis gives no split):
+// protocol.folds (>= 2) contiguous blocks; protocol.cross_validate = true scores every block,
+// else only the last one, held out after training on the others; in that case the first
+// protocol.cv_reservoirs reservoirs (at most `reservoirs`) are also scored on every block.
+struct BlockProtocol {
+  int folds = 8;
+  int first_fold = 7;     // folds scored: first_fold .. folds - 1
+  int cv_reservoirs = 0;  // 0 when first_fold == 0 (everything is cross-validated already)
+};
+BlockProtocol block_protocol(const Config& config, int reservoirs);
+
 // The leak comparison of Table 4.7. Per random reservoir r (seed reservoir_seed(seed, r)), the
 // same random weights are run with the leak of `with_leak` (a scalar rate or neural pools) and
-// with no leak at all (alpha = 1, no pools: "resampling only"), folds first_fold..folds-1. The
-// leak runs of the first `cv_reservoirs` reservoirs are also scored on every block: their
+// with no leak at all (alpha = 1, no pools: "resampling only"), on the folds of `blocks`. The
+// leak runs of the first blocks.cv_reservoirs reservoirs are also scored on every block: their
 // all-block test CR goes to `cv` (and their per-class TP rates to `cv_tp`), their outcome is
 // still the held-out one (last_fold_only).
 // Parallel over reservoirs; the result does not depend on the schedule.
@@ -50,8 +61,8 @@ struct LeakComparison {
   std::vector<double> cv;                          // percent, one per cross-validated reservoir
   std::vector<VectorXd> cv_tp;                     // percent per class, one per cross-validated reservoir
 };
-LeakComparison compare_leak(const engine::ReservoirSpec& with_leak, const ClassData& data, int folds, int first_fold,
-                            int reservoirs, int cv_reservoirs, std::uint64_t seed, Progress* progress);
+LeakComparison compare_leak(const engine::ReservoirSpec& with_leak, const ClassData& data, const BlockProtocol& blocks,
+                            int reservoirs, std::uint64_t seed, Progress* progress);
 
 // Predicted label value per step from +-1 outputs (0 where no output wins).
 std::vector<int> predicted_labels(const MatrixXd& outputs, const std::vector<int>& labels);

@@ -63,9 +63,9 @@ class EpuckLocalisation final : public Experiment {
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
     const auto leak_spec = reservoir_from_config(cfg);
-    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 2, 1000));
-    const int first_fold = cfg.boolean("protocol.cross_validate") ? 0 : folds - 1;
     const int n = reservoir_count(c);
+    const auto blocks = block_protocol(cfg, n);
+    const int folds = blocks.folds, cv_n = blocks.cv_reservoirs;
     const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
     const auto run = record_epuck_run(cfg, derive_seed(c.seed, {hash_name(id_), 1}), steps);
     const auto& rec = run.recording;
@@ -77,32 +77,29 @@ class EpuckLocalisation final : public Experiment {
     const auto& per_step = rooms ? rec.room() : rec.location();
     const ClassData data =
         make_class_data(run.inputs, class_indices(per_step, labels), labels, parse_relabel(cfg.string("targets.relabel")));
-    const int cv_n =
-        first_fold > 0 ? static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n)) : 0;
-    const auto runs = compare_leak(leak_spec, data, folds, first_fold, n, cv_n, c.seed, c.progress);
+    const auto runs = compare_leak(leak_spec, data, blocks, n, c.seed, c.progress);
 
     ExperimentResult res;
     const std::string env = cfg.string("world.map");
-    const std::string& why = why_;
     const std::string pooled = pools_text(leak_spec);
-    const Stat no = add_cr_rows(res, id_, runs.plain, "leak no", cfg, rooms ? "" : "noleak", why);
-    const Stat yes = add_cr_rows(res, id_, runs.leak, "leak yes(" + std::to_string(leak_spec.pools.size()) + "), " + pooled,
-                                 cfg, "leak", why);
+    const Stat no = add_cr_rows(res, id_, runs.plain, "leak no", cfg, rooms ? "" : "noleak", why_);
+    const std::string yes_tag = fmt::format("leak yes({}), {}", std::max<std::size_t>(leak_spec.pools.size(), 1), pooled);
+    const Stat yes = add_cr_rows(res, id_, runs.leak, yes_tag, cfg, "leak", why_);
     if (cv_n > 0) {
       auto row = make_row(id_, fmt::format("test CR over all {} blocks (cross-validated, {}, first {} reservoirs)", folds,
                                            pooled, cv_n),
                           "%", stat_of(runs.cv), cfg, "thesis.test_cr_leak", "thesis.test_std_leak");
-      note_if_notable(row, why);
+      note_if_notable(row, why_);
       res.rows.push_back(row);
     }
-    if (rooms) add_room_rows(res, runs, labels, cfg, why);
+    if (rooms) add_room_rows(res, runs, labels, cfg, why_);
     for (const bool leaky : {false, true}) {
       const std::string& figure = leaky ? figures_.leak : figures_.plain;
       if (figure.empty()) continue;
       const auto& o = (leaky ? runs.leak : runs.plain)[0];
       auto row = make_row(id_, fmt::format("single-run test CR ({}, {})", figure, leaky ? pooled : "leak no"), "%",
                           {o.test_cr, NAN, 1}, cfg, leaky ? "thesis.single_run_cr_leak" : "thesis.single_run_cr_noleak");
-      note_if_notable(row, why);
+      note_if_notable(row, why_);
       res.rows.push_back(row);
       const auto& f = o.folds.back();
       const auto truth = true_labels(data.eval, labels, f.test.begin, f.test.end);

@@ -32,9 +32,9 @@ class LocationExperiment final : public Experiment {
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
     const auto leak_spec = reservoir_from_config(cfg);
-    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 1, 1000));
-    const int first_fold = cfg.boolean("protocol.cross_validate") ? 0 : folds - 1;
     const int n = reservoir_count(c);
+    const auto blocks = block_protocol(cfg, n);
+    const int folds = blocks.folds, cv_n = blocks.cv_reservoirs;
     const auto geometry = load_geometry(cfg);
     const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
     const auto rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id_), 1}), steps);
@@ -47,9 +47,7 @@ class LocationExperiment final : public Experiment {
     // moves the test CR far more than the reservoirs do (docs/ch4.md: 61-90 % over recording
     // seeds in S6). The leak runs of the first protocol.cv_reservoirs reservoirs are therefore
     // scored on every block, their held-out result taken from the last one.
-    const int cv_n =
-        first_fold > 0 ? static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n)) : 0;
-    const auto runs = compare_leak(leak_spec, data, folds, first_fold, n, cv_n, c.seed, c.progress);
+    const auto runs = compare_leak(leak_spec, data, blocks, n, c.seed, c.progress);
     const auto& leak = runs.leak;
     const auto& plain = runs.plain;
     const auto& cv = runs.cv;
