@@ -37,12 +37,32 @@ ClassData make_class_data(MatrixXd inputs, const std::vector<int>& class_index, 
   return d;
 }
 
+nlohmann::json steps_per_class(const ClassData& data) {
+  nlohmann::json counts = nlohmann::json::object();
+  for (std::size_t k = 0; k < data.labels.size(); ++k)
+    counts[std::to_string(data.labels[k])] = (data.eval.col(static_cast<Index>(k)).array() > 0).count();
+  return counts;
+}
+
 ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, const ClassData& data, int folds,
                                          int first_fold) {
   const auto esn = engine::Esn::generate(spec, data.inputs.cols(), data.eval.cols());
   const StateSeries s = harvest_series(esn, data.inputs);
   const MatrixXd targets_rr = engine::downsample(spec, data.train);
   return classify_folds(esn, s, targets_rr, data.eval, folds, first_fold);
+}
+
+void add_tp_rows(ExperimentResult& res, const std::string& experiment, const std::vector<VectorXd>& per_reservoir_tp,
+                 const std::vector<int>& labels, const std::string& prefix, const std::string& suffix,
+                 const std::vector<double>& thesis_tp, const Config& config, const std::string& why) {
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    std::vector<double> tp;
+    for (const auto& v : per_reservoir_tp) tp.push_back(v(static_cast<Index>(k)));
+    auto row = make_row(experiment, prefix + std::to_string(labels[k]) + suffix, "%", stat_of(tp), config, "");
+    if (k < thesis_tp.size()) row.thesis = thesis_tp[k];
+    note_if_notable(row, why);
+    res.rows.push_back(row);
+  }
 }
 
 BlockProtocol block_protocol(const Config& config, int reservoirs) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ch4/ch4_common.hpp"
 #include "ch4/readout_fit.hpp"
 #include "rcnav/engine/reservoir_spec.hpp"
@@ -28,6 +30,9 @@ struct ClassData {
   std::vector<int> labels;  // class label value of each output column
 };
 
+// Steps of each class in the data, as {"<label>": count} (the details of a run).
+nlohmann::json steps_per_class(const ClassData& data);
+
 // Builds the targets from per-step class indices (-1 = no class). Relabelling needs every
 // class to occur: otherwise InvalidArgument naming the label and suggesting longer data.
 ClassData make_class_data(MatrixXd inputs, const std::vector<int>& class_index, std::vector<int> labels,
@@ -37,6 +42,14 @@ ClassData make_class_data(MatrixXd inputs, const std::vector<int>& class_index, 
 // downsamples the training targets with the spec's rule, and scores folds first..folds-1.
 ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, const ClassData& data, int folds,
                                          int first_fold);
+
+// Appends one row "<prefix><label><suffix>" per class to `res`: the per-class test TP rate
+// (2.27) over reservoirs (`per_reservoir_tp`: one VectorXd of percent per class each; NaN
+// entries, classes a test block did not visit, are skipped), with thesis_tp[k] as the thesis
+// value where given, noted with `why` where it differs notably.
+void add_tp_rows(ExperimentResult& res, const std::string& experiment, const std::vector<VectorXd>& per_reservoir_tp,
+                 const std::vector<int>& labels, const std::string& prefix, const std::string& suffix,
+                 const std::vector<double>& thesis_tp, const Config& config, const std::string& why);
 
 // The block protocol of the location and room experiments (the thesis gives no split):
 // protocol.folds (>= 2) contiguous blocks; protocol.cross_validate = true scores every block,

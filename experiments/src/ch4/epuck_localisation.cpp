@@ -92,7 +92,7 @@ class EpuckLocalisation final : public Experiment {
       note_if_notable(row, why_);
       res.rows.push_back(row);
     }
-    if (rooms) add_room_rows(res, runs, labels, cfg, why_);
+    if (rooms) add_room_rows(res, runs, labels, cfg);
     for (const bool leaky : {false, true}) {
       const std::string& figure = leaky ? figures_.leak : figures_.plain;
       if (figure.empty()) continue;
@@ -119,14 +119,11 @@ class EpuckLocalisation final : public Experiment {
                             fmt::format("test CR {:.1f} % with {} vs {:.1f} % without leak ({} reservoir{})", yes.mean,
                                         pooled, no.mean, yes.n, yes.n == 1 ? "" : "s")});
 
-    nlohmann::json counts = nlohmann::json::object();
-    for (std::size_t k = 0; k < labels.size(); ++k)
-      counts[std::to_string(labels[k])] = (data.eval.col(static_cast<Index>(k)).array() > 0).count();
     std::vector<double> per_reservoir;
     for (const auto& o : runs.leak) per_reservoir.push_back(o.test_cr);
     res.details = {{"steps", steps},
                    {"inputs", data.inputs.cols()},
-                   {rooms ? "room_steps" : "location_steps", counts},
+                   {rooms ? "room_steps" : "location_steps", steps_per_class(data)},
                    {"run", run.stats},
                    {"test_cr_per_reservoir", per_reservoir}};
     return res;
@@ -137,22 +134,13 @@ class EpuckLocalisation final : public Experiment {
   // block (a room the block does not visit gives no rate: n = 0) and, where cross-validated,
   // over all blocks.
   void add_room_rows(ExperimentResult& res, const LeakComparison& runs, const std::vector<int>& labels,
-                     const Config& cfg, const std::string& why) const {
+                     const Config& cfg) const {
     const auto thesis_tp = cfg.has("thesis.room_tp") ? cfg.numbers("thesis.room_tp") : std::vector<double>{};
-    const auto rows = [&](const std::string& suffix, const auto& tp_of, std::size_t count) {
-      for (std::size_t k = 0; k < labels.size(); ++k) {
-        std::vector<double> tp;
-        for (std::size_t r = 0; r < count; ++r) tp.push_back(tp_of(r)(static_cast<Index>(k)));
-        auto row = make_row(id_, "test TP room " + std::to_string(labels[k]) + suffix, "%", stat_of(tp), cfg, "");
-        if (k < thesis_tp.size()) row.thesis = thesis_tp[k];
-        note_if_notable(row, why);
-        res.rows.push_back(row);
-      }
-    };
-    rows("", [&](std::size_t r) -> const VectorXd& { return runs.leak[r].test_tp; }, runs.leak.size());
+    std::vector<VectorXd> held_out;
+    for (const auto& o : runs.leak) held_out.push_back(o.test_tp);
+    add_tp_rows(res, id_, held_out, labels, "test TP room ", "", thesis_tp, cfg, why_);
     if (!runs.cv_tp.empty())
-      rows(" (all blocks, cross-validated)", [&](std::size_t r) -> const VectorXd& { return runs.cv_tp[r]; },
-           runs.cv_tp.size());
+      add_tp_rows(res, id_, runs.cv_tp, labels, "test TP room ", " (all blocks, cross-validated)", thesis_tp, cfg, why_);
   }
 
   // The thesis: "most of [the mispredictions] are at the transitions between rooms". Passes

@@ -44,11 +44,11 @@ class EventDetection final : public Experiment {
 
     ExperimentResult res;
     std::vector<double> train, test;
-    std::vector<std::vector<double>> tp(labels.size());
+    std::vector<VectorXd> tp;
     for (const auto& o : outcome) {
       train.push_back(o.train_cr);
       test.push_back(o.test_cr);
-      for (std::size_t e = 0; e < labels.size(); ++e) tp[e].push_back(o.test_tp(static_cast<Index>(e)));
+      tp.push_back(o.test_tp);
     }
     const std::string why = "our " + env_ + " map, events and controller are re-creations of figures the thesis does not publish";
     auto row = make_row(id(), "train CR", "%", stat_of(train), cfg, "thesis.train_cr");
@@ -57,13 +57,7 @@ class EventDetection final : public Experiment {
     row = make_row(id(), "test CR", "%", stat_of(test), cfg, "thesis.test_cr");
     note_if_notable(row, why);
     res.rows.push_back(row);
-    const auto thesis_tp = cfg.numbers("thesis.event_tp");
-    for (std::size_t e = 0; e < labels.size(); ++e) {
-      row = make_row(id(), "test TP event " + std::to_string(labels[e]), "%", stat_of(tp[e]), cfg, "");
-      if (e < thesis_tp.size()) row.thesis = thesis_tp[e];
-      note_if_notable(row, why);
-      res.rows.push_back(row);
-    }
+    add_tp_rows(res, id(), tp, labels, "test TP event ", "", cfg.numbers("thesis.event_tp"), cfg, why);
     // Fig. 4.4: the last fold of reservoir 0 (the thesis's single-run test plot).
     const auto& o0 = outcome[0];
     const auto& f = o0.folds.back();
@@ -79,11 +73,8 @@ class EventDetection final : public Experiment {
         .save((c.out_dir / file).string());
     res.figures.push_back({file, "Fig. 4.4(" + figure_ + "): actual (grey) vs predicted events (black, red = wrong)"});
 
-    nlohmann::json events = nlohmann::json::object();
-    for (std::size_t e = 0; e < labels.size(); ++e)
-      events[std::to_string(labels[e])] = (data.eval.col(static_cast<Index>(e)).array() > 0).count();
     res.details = {{"steps", ed.steps},
-                   {"event_steps", events},
+                   {"event_steps", steps_per_class(data)},
                    {"run", ed.stats},
                    {"simulation_seconds", ed.simulation_seconds},
                    {"test_cr_per_reservoir", test}};
