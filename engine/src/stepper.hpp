@@ -18,8 +18,7 @@ struct Stepper {
   MatrixX<T> y;          // n_o x B fed back (zeros without feedback), set before step()
   MatrixX<T> noise;      // n_r x B, filled by step() when noise_std > 0
   kernels::StepWorkspace<T> ws;
-  std::vector<Rng> rngs;  // one noise stream per column
-  double noise_std = 0.0;
+  kernels::StateNoise<T> state_noise;  // one noise stream per column, kernels' rule
 
   Stepper(const kernels::ReservoirOperator<T>& op_, Index n_i, Index n_o, Index batch)
       : op(&op_),
@@ -30,25 +29,17 @@ struct Stepper {
     ws.reserve(op_.size(), batch);
   }
 
-  // Noise of column b, as kernels::harvest draws it with seed noise_seed(spec):
-  // Rng(derive_seed(noise_seed, {sequences[b]})), per step n_r normals in unit order.
+  // Noise of column b from the stream of sequence sequences[b] (kernels::StateNoise, the rule
+  // kernels::harvest uses with seed noise_seed(spec)).
   void enable_noise(double std, std::uint64_t seed, const std::vector<Index>& sequences) {
-    noise_std = std;
-    rngs.clear();
-    if (std <= 0.0) return;
-    noise.resize(x.rows(), x.cols());
-    for (Index b = 0; b < x.cols(); ++b)
-      rngs.emplace_back(
-          derive_seed(seed, {static_cast<std::uint64_t>(sequences[static_cast<std::size_t>(b)])}));
+    state_noise = kernels::StateNoise<T>(std, seed, sequences);
+    if (state_noise.active()) noise.resize(x.rows(), x.cols());
   }
 
   void step() {
     const MatrixX<T>* noise_ptr = nullptr;
-    if (noise_std > 0.0) {
-      const T scale = static_cast<T>(noise_std);
-      for (Index b = 0; b < noise.cols(); ++b)
-        for (Index i = 0; i < noise.rows(); ++i)
-          noise(i, b) = scale * static_cast<T>(rngs[static_cast<std::size_t>(b)].normal());
+    if (state_noise.active()) {
+      for (Index b = 0; b < noise.cols(); ++b) state_noise.fill(b, noise.col(b).data(), noise.rows());
       noise_ptr = &noise;
     }
     kernels::reservoir_step<T>(*op, x, u, y, x_next, ws, noise_ptr);

@@ -281,6 +281,15 @@ void reservoir_step(const ReservoirOperator<T>& op, const Eigen::Ref<const Matri
 }
 
 template <class T>
+StateNoise<T>::StateNoise(double noise_std, std::uint64_t seed, std::span<const Index> sequences)
+    : scale_(static_cast<T>(noise_std)) {
+  if (!(noise_std >= 0.0) || !std::isfinite(noise_std))
+    throw InvalidArgument(message("noise_std: ", noise_std, " must be finite and >= 0"));
+  if (noise_std == 0.0) return;
+  for (Index b : sequences) streams_.emplace_back(derive_seed(seed, {static_cast<std::uint64_t>(b)}));
+}
+
+template <class T>
 void harvest(const ReservoirOperator<T>& op, std::span<const MatrixX<T>> inputs,
              std::span<const MatrixX<T>> teacher, std::span<MatrixX<T>> states,
              const HarvestOptions& options) {
@@ -320,14 +329,12 @@ void harvest(const ReservoirOperator<T>& op, std::span<const MatrixX<T>> inputs,
   MatrixX<T> U(n_i, nb * kChunk), Yf = MatrixX<T>::Zero(n_o, nb * kChunk);
   const bool noisy = options.noise_std > 0.0;
   MatrixX<T> noise(noisy ? n : 0, noisy ? nb * kChunk : 0);
-  std::vector<Rng> rngs;
-  if (noisy)
-    for (Index b = 0; b < nb; ++b)
-      rngs.emplace_back(derive_seed(options.seed, {static_cast<std::uint64_t>(options.first_sequence + b)}));
+  std::vector<Index> sequences(B);
+  for (Index b = 0; b < nb; ++b) sequences[static_cast<std::size_t>(b)] = options.first_sequence + b;
+  StateNoise<T> state_noise(options.noise_std, options.seed, sequences);
   StepWorkspace<T> ws;
   ws.reserve(n, nb);
   const int nt = static_cast<int>(std::min<Index>(kernel_threads(), nb));
-  const T noise_std = static_cast<T>(options.noise_std);
   std::vector<PreparedStep<T>> plan(static_cast<std::size_t>(kChunk));
 
   for (Index t0 = 0; t0 < steps; t0 += kChunk) {
@@ -340,13 +347,10 @@ void harvest(const ReservoirOperator<T>& op, std::span<const MatrixX<T>> inputs,
       }
     }
     if (noisy) {
-      // One stream per sequence, n_r normals per step in unit order.
+      // One stream per sequence (StateNoise), each filled by one thread.
       detail::parallel_run(nt, [&](int th, int team) {
         for (Index b = nb * th / team; b < nb * (th + 1) / team; ++b)
-          for (Index s = 0; s < tc; ++s) {
-            T* col = noise.col(s * nb + b).data();
-            for (Index i = 0; i < n; ++i) col[i] = noise_std * static_cast<T>(rngs[b].normal());
-          }
+          for (Index s = 0; s < tc; ++s) state_noise.fill(b, noise.col(s * nb + b).data(), n);
       });
     }
     for (Index s = 0; s < tc; ++s) {
@@ -393,6 +397,7 @@ template struct ReservoirOperator<double>;
                                   const Eigen::Ref<const MatrixX<T>>&,                           \
                                   const Eigen::Ref<const MatrixX<T>>&, Eigen::Ref<MatrixX<T>>,    \
                                   StepWorkspace<T>&, const MatrixX<T>*);                         \
+  template class StateNoise<T>;                                                                  \
   template void harvest<T>(const ReservoirOperator<T>&, std::span<const MatrixX<T>>,             \
                            std::span<const MatrixX<T>>, std::span<MatrixX<T>>,                   \
                            const HarvestOptions&);                                               \

@@ -9,8 +9,10 @@
 // a is a scalar leak rate or one rate per unit. a = 1 gives the plain ESN (2.1).
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "rcnav/kernels/reservoir_matrix.hpp"
+#include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/types.hpp"
 
 namespace rcnav::kernels {
@@ -61,6 +63,27 @@ void reservoir_step(const ReservoirOperator<T>& op, const Eigen::Ref<const Matri
                     const Eigen::Ref<const MatrixX<T>>& U, const Eigen::Ref<const MatrixX<T>>& Y,
                     Eigen::Ref<MatrixX<T>> X_next, StepWorkspace<T>& ws,
                     const MatrixX<T>* noise = nullptr);
+
+// The state-noise rule (2.20) of every harvest, in one place: column b of a batch draws its
+// noise from Rng(derive_seed(seed, {sequences[b]})), n_r normals per step in unit order, each
+// scaled by the standard deviation. kernels::harvest and the engine's stepping both use it, so
+// a sequence gets the same noise whichever path harvests it.
+template <class T>
+class StateNoise {
+ public:
+  StateNoise() = default;  // inactive
+  StateNoise(double noise_std, std::uint64_t seed, std::span<const Index> sequences);
+  bool active() const noexcept { return !streams_.empty(); }
+  // The next step's noise of column b: n values written to out.
+  void fill(Index b, T* out, Index n) noexcept {
+    Rng& rng = streams_[static_cast<std::size_t>(b)];
+    for (Index i = 0; i < n; ++i) out[i] = scale_ * static_cast<T>(rng.normal());
+  }
+
+ private:
+  std::vector<Rng> streams_;
+  T scale_ = T(0);
+};
 
 struct HarvestOptions {
   double noise_std = 0.0;   // state noise (2.20), standard deviation; 0 = none

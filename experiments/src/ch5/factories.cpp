@@ -1,8 +1,0 @@
-// Experiments of this chapter, in catalogue order (none implemented yet).
-#include "builtin_factories.hpp"
-
-namespace rcnav::experiments {
-
-std::vector<ExperimentFactory> ch5_factories() { return {}; }
-
-}  // namespace rcnav::experiments
