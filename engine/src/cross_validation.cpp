@@ -26,13 +26,6 @@ MatrixXd gather(const Eigen::Ref<const MatrixXd>& m, const std::vector<Block>& r
   return out;
 }
 
-// The part of [begin, end) at or after `first` (rows before it are warm-up).
-Block clip(Block b, Index first) {
-  b.begin = std::clamp(b.begin, first, std::max(first, b.end));
-  b.end = std::max(b.begin, b.end);
-  return b;
-}
-
 // Mean over folds ignoring NaN (a fold where a class never occurs).
 double nan_mean(const std::vector<double>& v) {
   double sum = 0.0;
@@ -63,6 +56,7 @@ Scores mean_scores(const std::vector<const Scores*>& all) {
   std::vector<VectorXd> nmo, tp;
   for (const Scores* s : all) {
     m.samples += s->samples;
+    m.correct += s->correct;
     nm.push_back(s->nmse);
     cr.push_back(s->classification_rate);
     if (s->nmse_per_output.size()) nmo.push_back(s->nmse_per_output);
@@ -91,6 +85,17 @@ std::vector<Block> contiguous_blocks(Index rows, int k) {
   return blocks;
 }
 
+std::vector<Block> holdout_tail_blocks(Index rows, double train_fraction, int k) {
+  if (k < 2) throw InvalidArgument(fmt::format("holdout_tail_blocks: folds = {} must be >= 2", k));
+  const auto n_train = static_cast<Index>(train_fraction * static_cast<double>(rows));
+  if (n_train < k - 1 || n_train >= rows)
+    throw InvalidArgument(fmt::format("holdout_tail_blocks: {} samples cannot make {} blocks", rows, k));
+  std::vector<Block> blocks;
+  for (int b = 0; b + 1 < k; ++b) blocks.push_back({n_train * b / (k - 1), n_train * (b + 1) / (k - 1)});
+  blocks.push_back({n_train, rows});
+  return blocks;
+}
+
 Scores score(TaskKind task, const Eigen::Ref<const MatrixXd>& outputs,
              const Eigen::Ref<const MatrixXd>& targets) {
   Scores s;
@@ -100,90 +105,90 @@ Scores score(TaskKind task, const Eigen::Ref<const MatrixXd>& outputs,
     s.nmse_per_output = nmse(outputs, targets);
     s.nmse = s.nmse_per_output.mean();
   } else {
-    s.classification_rate = classification_rate(outputs, targets);
+    s.classification_rate = classification_rate(outputs, targets);  // checks the shapes
+    for (Index t = 0; t < s.samples; ++t) s.correct += (outputs.row(t).array() == targets.row(t).array()).all();
     s.true_positive_rate = true_positive_rates(outputs, targets);
   }
   return s;
 }
 
-CrossValidationResult cross_validate(const Esn& esn, const MatrixXd& inputs,
-                                     const MatrixXd& train_targets, const MatrixXd& eval_targets,
-                                     const CrossValidationOptions& options) {
+HarvestedSeries harvest_series(const Esn& esn, const MatrixXd& inputs, const MatrixXd& teacher, bool training) {
+  HarvestOptions o;
+  o.extended = true;
+  o.training = training;
+  HarvestedSeries s;
+  s.z = harvest(esn, inputs, teacher, o);
+  s.length = inputs.rows();
+  return s;
+}
+
+CrossValidationResult cross_validate_series(const Esn& esn, const HarvestedSeries& train_states,
+                                            const MatrixXd& train_targets_rr, const MatrixXd& eval_targets,
+                                            const CrossValidationOptions& options,
+                                            const HarvestedSeries* eval_states) {
   const ReservoirSpec& spec = esn.spec();
-  const Index T = inputs.rows(), n_o = esn.outputs();
-  if (options.folds < 2)
-    throw InvalidArgument(fmt::format("folds: {} must be >= 2", options.folds));
-  if (train_targets.rows() != T || train_targets.cols() != n_o)
-    throw InvalidArgument(fmt::format("train_targets: shape {} x {}, need {} x {}",
-                                      train_targets.rows(), train_targets.cols(), T, n_o));
-  const MatrixXd& eval = eval_targets.size() ? eval_targets : train_targets;
-  if (eval.rows() != T || eval.cols() != n_o)
-    throw InvalidArgument(fmt::format("eval_targets: shape {} x {}, need {} x {}", eval.rows(),
-                                      eval.cols(), T, n_o));
-
-  // One harvest of the whole series at the reservoir rate (teacher-forced if needed).
-  const MatrixXd U = downsample(spec, inputs);
-  const MatrixXd Y = downsample(spec, train_targets);
-  const Index rows = U.rows();
-  HarvestOptions h;
-  h.extended = true;
-  h.inputs_downsampled = true;
-  const MatrixXd teacher = esn.needs_teacher() ? Y : MatrixXd();
-  h.training = true;
-  const MatrixXd Z_train = harvest(esn, U, teacher, h);
-  MatrixXd Z_noise_free;
-  if (spec.noise_variance > 0.0) {
-    h.training = false;
-    Z_noise_free = harvest(esn, U, teacher, h);
-  }
-  const MatrixXd& Z_eval = spec.noise_variance > 0.0 ? Z_noise_free : Z_train;
-
-  const std::vector<Block> blocks = contiguous_blocks(rows, options.folds);
+  const HarvestedSeries& scored = eval_states != nullptr ? *eval_states : train_states;
+  const MatrixXd& Z = train_states.z;
+  const Index rows = Z.rows();
+  if (scored.z.rows() != rows || scored.z.cols() != Z.cols() || scored.length != train_states.length)
+    throw InvalidArgument(fmt::format("eval states: {} x {} of length {}, the training states are {} x {} of length {}",
+                                      scored.z.rows(), scored.z.cols(), scored.length, rows, Z.cols(),
+                                      train_states.length));
+  if (train_targets_rr.rows() != rows)
+    throw InvalidArgument(fmt::format("train targets: {} reservoir-rate rows, the states have {}",
+                                      train_targets_rr.rows(), rows));
   const Index warmup = std::min(spec.warmup, rows);
-  const ReadoutLayout layout = esn.layout();
-  std::vector<TrainingSums> block_sums;
+  if (options.folds < 2 || rows - warmup < options.folds)
+    throw InvalidArgument(fmt::format("folds: {} folds need 2 or more and at most the {} rows after the warm-up",
+                                      options.folds, rows - warmup));
+  if (options.first_fold < 0 || options.first_fold >= options.folds)
+    throw InvalidArgument(fmt::format("first fold: {} is outside [0, {})", options.first_fold, options.folds));
+
+  // Blocks of the rows after the warm-up, at the reservoir rate.
+  std::vector<Block> blocks = contiguous_blocks(rows - warmup, options.folds);
+  for (Block& b : blocks) b.begin += warmup, b.end += warmup;
+  std::vector<kernels::GramAccumulator> block_gram;
+  block_gram.reserve(blocks.size());
   for (const Block& b : blocks) {
-    TrainingSums s{kernels::GramAccumulator(layout.features(), n_o), VectorXd::Zero(n_o)};
-    const Block r = clip(b, warmup);
-    if (r.size() > 0) {
-      s.gram.add(Z_train.middleRows(r.begin, r.size()), Y.middleRows(r.begin, r.size()));
-      s.target_sum = Y.middleRows(r.begin, r.size()).colwise().sum().transpose();
-    }
-    block_sums.push_back(std::move(s));
+    kernels::GramAccumulator g(Z.cols(), train_targets_rr.cols());
+    g.add(Z.middleRows(b.begin, b.size()), train_targets_rr.middleRows(b.begin, b.size()));
+    block_gram.push_back(std::move(g));
   }
 
   // Scoring rows: reservoir rate, or the original rows each reservoir row stands for.
   const bool original = options.score_at_original_rate && spec.downsample > 1;
-  const Index d = original ? spec.downsample : 1;
-  const MatrixXd eval_rate = original ? MatrixXd() : downsample(spec, eval);
-  const MatrixXd& E = original ? eval : eval_rate;
+  const MatrixXd eval_rate = original ? MatrixXd() : downsample(spec, eval_targets);
+  const MatrixXd& E = original ? eval_targets : eval_rate;
+  if (original ? E.rows() != scored.length : E.rows() != rows)
+    throw InvalidArgument(fmt::format("eval targets: {} rows, need {}", eval_targets.rows(), scored.length));
   const Index score_rows = E.rows();
-  // Reservoir rows [a, b) stand for the original rows upsample() gives them.
-  const Index rows_rr = Z_eval.rows();
   auto boundary = [&](Index k) {
-    return original ? kernels::nearest_row_begin(k, static_cast<int>(d), rows_rr, score_rows) : std::min(k, score_rows);
+    return original ? kernels::nearest_row_begin(k, spec.downsample, rows, score_rows) : std::min(k, score_rows);
   };
   auto to_score_rows = [&](Block b) { return Block{boundary(b.begin), boundary(b.end)}; };
-  const Index score_warmup = boundary(std::min<Index>(warmup, rows_rr));
 
   CrossValidationResult result;
-  for (std::size_t k = 0; k < blocks.size(); ++k) {
-    TrainingSums sums{kernels::GramAccumulator(layout.features(), n_o), VectorXd::Zero(n_o)};
-    for (std::size_t j = 0; j < blocks.size(); ++j)
-      if (j != k) sums.merge(block_sums[j]);
-    const Readout readout = solve_readout(esn, sums, options.lambda);
-    MatrixXd P = readout.predict_rows(Z_eval);
+  for (int k = options.first_fold; k < options.folds; ++k) {
+    kernels::GramAccumulator sums;  // empty: the identity of merge
+    for (int j = 0; j < options.folds; ++j)
+      if (j != k) sums.merge(block_gram[static_cast<std::size_t>(j)]);
+    Readout readout = solve_readout(esn, sums, options.lambda);
+    MatrixXd P = readout.predict_rows(scored.z);
     if (original) P = upsample(spec, P, score_rows);
 
-    const Block test = clip(to_score_rows(blocks[k]), score_warmup);
-    std::vector<Block> train;
-    for (std::size_t j = 0; j < blocks.size(); ++j)
-      if (j != k) train.push_back(clip(to_score_rows(blocks[j]), score_warmup));
     FoldResult fold;
-    fold.test = blocks[k];
+    fold.test = blocks[static_cast<std::size_t>(k)];
+    fold.scored = to_score_rows(fold.test);
+    std::vector<Block> train;
+    for (int j = 0; j < options.folds; ++j)
+      if (j != k) train.push_back(to_score_rows(blocks[static_cast<std::size_t>(j)]));
     fold.train = score(options.task, gather(P, train), gather(E, train));
-    fold.test_scores = score(options.task, P.middleRows(test.begin, test.size()),
-                             E.middleRows(test.begin, test.size()));
+    fold.test_scores = score(options.task, P.middleRows(fold.scored.begin, fold.scored.size()),
+                             E.middleRows(fold.scored.begin, fold.scored.size()));
+    if (k == options.folds - 1) {
+      result.last_test_outputs = P.middleRows(fold.scored.begin, fold.scored.size());
+      result.last_readout = std::move(readout);
+    }
     result.folds.push_back(std::move(fold));
   }
   std::vector<const Scores*> trains, tests;
@@ -194,6 +199,30 @@ CrossValidationResult cross_validate(const Esn& esn, const MatrixXd& inputs,
   result.mean_train = mean_scores(trains);
   result.mean_test = mean_scores(tests);
   return result;
+}
+
+CrossValidationResult cross_validate(const Esn& esn, const MatrixXd& inputs,
+                                     const MatrixXd& train_targets, const MatrixXd& eval_targets,
+                                     const CrossValidationOptions& options) {
+  const ReservoirSpec& spec = esn.spec();
+  const Index T = inputs.rows(), n_o = esn.outputs();
+  if (train_targets.rows() != T || train_targets.cols() != n_o)
+    throw InvalidArgument(fmt::format("train_targets: shape {} x {}, need {} x {}",
+                                      train_targets.rows(), train_targets.cols(), T, n_o));
+  const MatrixXd& eval = eval_targets.size() ? eval_targets : train_targets;
+  if (eval.rows() != T || eval.cols() != n_o)
+    throw InvalidArgument(fmt::format("eval_targets: shape {} x {}, need {} x {}", eval.rows(),
+                                      eval.cols(), T, n_o));
+  // One harvest of the whole series (teacher-forced if needed), with state noise for the sums
+  // and, when there is noise, once more without it for scoring.
+  const MatrixXd teacher = esn.needs_teacher() ? train_targets : MatrixXd();
+  const HarvestedSeries noisy = harvest_series(esn, inputs, teacher, true);
+  const MatrixXd Y = downsample(spec, train_targets);
+  if (spec.noise_variance > 0.0) {
+    const HarvestedSeries clean = harvest_series(esn, inputs, teacher, false);
+    return cross_validate_series(esn, noisy, Y, eval, options, &clean);
+  }
+  return cross_validate_series(esn, noisy, Y, eval, options);
 }
 
 }  // namespace rcnav::engine

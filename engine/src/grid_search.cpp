@@ -2,6 +2,7 @@
 #include "rcnav/engine/grid_search.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -15,18 +16,21 @@
 namespace rcnav::engine {
 namespace {
 
-// Runs task(i) for i in [0, n) on `threads` TBB threads; each task's kernels run serially.
+// Runs task(i) for i in [0, n) as TBB tasks, on `threads` threads (0 = the calling arena's);
+// each task's kernels run serially.
 template <class Task>
 void parallel_tasks(Index n, int threads, const Task& task) {
-  tbb::task_arena arena(threads > 0 ? threads : thread_count());
-  arena.execute([&] {
+  auto loop = [&] {
     tbb::parallel_for(tbb::blocked_range<Index>(0, n, 1), [&](const tbb::blocked_range<Index>& r) {
       for (Index i = r.begin(); i != r.end(); ++i) {
         SerialKernelScope serial;
         task(i);
       }
     });
-  });
+  };
+  if (threads <= 0) return loop();
+  tbb::task_arena arena(threads);
+  arena.execute(loop);
 }
 
 StatisticSet statistics_of(const std::vector<MetricValues>& results) {
@@ -55,8 +59,17 @@ Statistic make_statistic(const std::vector<double>& values) {
   double squares = 0.0;
   for (double v : values)
     if (std::isfinite(v)) squares += (v - s.mean) * (v - s.mean);
-  s.std = n > 1 ? std::sqrt(squares / (n - 1)) : 0.0;
+  s.std = n > 1 ? std::sqrt(squares / (n - 1)) : std::numeric_limits<double>::quiet_NaN();
   return s;
+}
+
+void for_each_reservoir(int count, const std::function<void(int)>& body,
+                        const std::function<void()>& after_each, const ParallelOptions& options) {
+  if (count < 0) throw InvalidArgument(fmt::format("reservoirs: {} must be >= 0", count));
+  parallel_tasks(count, options.threads, [&](Index r) {
+    body(static_cast<int>(r));
+    if (after_each) after_each();
+  });
 }
 
 StatisticSet evaluate_over_reservoirs(const ReservoirSpec& spec, int n_reservoirs,

@@ -91,29 +91,34 @@ TrainingSums accumulate_training_sums(const Esn& esn, std::span<const MatrixXd> 
   return sums;
 }
 
-Readout solve_readout(const Esn& esn, const TrainingSums& sums, double lambda,
-                      bool allow_singular, TrainReport* report) {
+Readout solve_readout(const Esn& esn, const kernels::GramAccumulator& gram, double lambda,
+                      bool allow_singular) {
   const ReadoutLayout layout = esn.layout();
-  if (sums.gram.features() != layout.features() || sums.gram.outputs() != esn.outputs())
+  if (gram.features() != layout.features() || gram.outputs() != esn.outputs())
     throw InvalidArgument("training sums: shape does not match the model");
-  if (sums.gram.samples() == 0)
+  if (gram.samples() == 0)
     throw InvalidArgument("training data: no rows left after the warm-up drop");
   kernels::RidgeOptions ridge;
   ridge.lambda = lambda >= 0.0 ? lambda : esn.spec().ridge;
   ridge.allow_singular = allow_singular;
   if (layout.parts.bias) ridge.unpenalized.push_back(layout.bias_offset());
-  const MatrixXd W = kernels::ridge_solve(sums.gram, ridge);  // features x outputs
-
   Readout readout;
-  readout.weights = W.transpose();
+  readout.weights = kernels::ridge_solve(gram, ridge).transpose();  // outputs x features
   readout.layout = layout;
   readout.function = esn.spec().output_function;
   readout.threshold = esn.spec().threshold;
+  return readout;
+}
+
+Readout solve_readout(const Esn& esn, const TrainingSums& sums, double lambda,
+                      bool allow_singular, TrainReport* report) {
+  Readout readout = solve_readout(esn, sums.gram, lambda, allow_singular);
   if (report) {
+    const MatrixXd W = readout.weights.transpose();  // features x outputs
     // Training error from the sums: |y - Xw|^2 = y'y - 2 w'X'y + w'X'Xw.
     const auto n = static_cast<double>(sums.gram.samples());
     report->samples = sums.gram.samples();
-    report->lambda = ridge.lambda;
+    report->lambda = lambda >= 0.0 ? lambda : esn.spec().ridge;
     report->train_nmse.resize(esn.outputs());
     for (Index j = 0; j < esn.outputs(); ++j) {
       const auto w = W.col(j);

@@ -12,10 +12,14 @@ std::uint64_t mix64(std::uint64_t x) noexcept {
   return x ^ (x >> 31);
 }
 
-std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_t> path) noexcept {
+std::uint64_t derive_seed(std::uint64_t base, std::span<const std::uint64_t> path) noexcept {
   std::uint64_t s = mix64(base);
   for (std::uint64_t p : path) s = mix64(s ^ mix64(p + 0x632be59bd9b4e019ULL));
   return s;
+}
+
+std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_t> path) noexcept {
+  return derive_seed(base, std::span<const std::uint64_t>(path.begin(), path.size()));
 }
 
 std::uint64_t hash_name(std::string_view name) noexcept {

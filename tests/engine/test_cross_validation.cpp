@@ -48,15 +48,18 @@ TEST_CASE("each fold equals ridge on the other blocks' rows of one harvest", "[c
   HarvestOptions h;
   h.extended = true;
   const MatrixXd Z = harvest(esn, U, MatrixXd(), h);  // the whole series, once
-  const auto blocks = contiguous_blocks(701, 7);
+  // The 671 rows after the 30-row warm-up, in 7 blocks (the first 6 of 96 rows, the last 95).
+  auto blocks = contiguous_blocks(701 - 30, 7);
+  for (Block& b : blocks) b.begin += 30, b.end += 30;
+  CHECK(blocks.front() == Block{30, 126});
+  CHECK(blocks.back() == Block{606, 701});
   double mean_test = 0.0;
   for (int k = 0; k < 7; ++k) {
     CHECK(cv.folds[static_cast<std::size_t>(k)].test == blocks[static_cast<std::size_t>(k)]);
     std::vector<Index> train_rows;
     for (int j = 0; j < 7; ++j)
       if (j != k)
-        for (Index r = std::max<Index>(blocks[static_cast<std::size_t>(j)].begin, 30);
-             r < blocks[static_cast<std::size_t>(j)].end; ++r)
+        for (Index r = blocks[static_cast<std::size_t>(j)].begin; r < blocks[static_cast<std::size_t>(j)].end; ++r)
           train_rows.push_back(r);
     MatrixXd X(static_cast<Index>(train_rows.size()), Z.cols()), T(X.rows(), 1);
     for (std::size_t i = 0; i < train_rows.size(); ++i) {
@@ -67,8 +70,7 @@ TEST_CASE("each fold equals ridge on the other blocks' rows of one harvest", "[c
     ro.lambda = 1e-3;
     ro.unpenalized = {Z.cols() - 1};
     const MatrixXd W = kernels::ridge_fit(X, T, ro);
-    const Block test{std::max<Index>(blocks[static_cast<std::size_t>(k)].begin, 30),
-                     blocks[static_cast<std::size_t>(k)].end};
+    const Block test = blocks[static_cast<std::size_t>(k)];
     const MatrixXd P = Z.middleRows(test.begin, test.size()) * W;
     const double expected = mean_nmse(P, Y.middleRows(test.begin, test.size()));
     const FoldResult& f = cv.folds[static_cast<std::size_t>(k)];
@@ -105,13 +107,18 @@ TEST_CASE("classification CV with d_t > 1 scores upsampled outputs at the origin
   o.folds = 8;
   const CrossValidationResult cv = cross_validate(esn, U, fisher_relabel(targets), targets, o);
   REQUIRE(cv.folds.size() == 8);
-  // 600 reservoir rows in 8 blocks of 75; scored over the 75 * 4 = 300 original rows each
-  // block stands for, shifted back by 2 (each original row takes its nearest reservoir row);
-  // the warm-up (10 reservoir rows) covers original rows [0, 38).
-  CHECK(cv.folds[0].test_scores.samples == 298 - 38);
-  CHECK(cv.folds[3].test_scores.samples == 300);
-  CHECK(cv.folds[7].test_scores.samples == 302);
-  CHECK(cv.folds[3].train.samples == 2400 - 300 - 38);
+  // 600 reservoir rows; the 590 after the warm-up (10 rows) in 8 blocks: 6 of 74 rows, 2 of 73
+  // (fold 0 = reservoir rows [10, 84), fold 7 = [527, 600)). Each is scored over the original
+  // rows it stands for, shifted back by 2 (each original row takes its nearest reservoir row):
+  // fold 0 = [10 * 4 - 2, 84 * 4 - 2) = [38, 334), fold 7 = [527 * 4 - 2, 2400) = [2106, 2400).
+  CHECK(cv.folds[0].test == Block{10, 84});
+  CHECK(cv.folds[0].scored == Block{38, 334});
+  CHECK(cv.folds[0].test_scores.samples == 296);
+  CHECK(cv.folds[3].test_scores.samples == 74 * 4);
+  CHECK(cv.folds[7].scored == Block{2106, 2400});
+  CHECK(cv.folds[7].test_scores.samples == 294);
+  CHECK(cv.folds[3].train.samples == 2400 - 38 - 74 * 4);
+  CHECK(cv.folds[3].train.correct == Approx(cv.folds[3].train.classification_rate * cv.folds[3].train.samples));
   CHECK(cv.mean_test.classification_rate > 0.9);
   CHECK(cv.mean_test.true_positive_rate.size() == 2);
   CHECK(std::isnan(cv.mean_test.nmse));
@@ -127,4 +134,75 @@ TEST_CASE("cross-validation argument errors", "[cv]") {
   CHECK_THROWS_AS(cross_validate(esn, U, random_matrix(100, 1, 2), MatrixXd(), o), InvalidArgument);
   o.folds = 4;
   CHECK_THROWS_AS(cross_validate(esn, U, random_matrix(99, 1, 2), MatrixXd(), o), InvalidArgument);
+}
+
+TEST_CASE("held-out tail blocks (chapter 7) end with the thesis's held-out sixth", "[cv]") {
+  const auto b = holdout_tail_blocks(3600, 5.0 / 6.0, 6);
+  REQUIRE(b.size() == 6);
+  for (int k = 0; k < 6; ++k) {
+    CHECK(b[static_cast<std::size_t>(k)].begin == 600 * k);
+    CHECK(b[static_cast<std::size_t>(k)].end == 600 * (k + 1));
+  }
+  // Uneven: 4,001 samples, n_train = floor(4001 * 5 / 6) = 3334, split into 5 blocks before it.
+  const auto u = holdout_tail_blocks(4001, 5.0 / 6.0, 6);
+  CHECK(u[0].begin == 0);
+  CHECK(u[0].end == 666);
+  CHECK(u[4].end == 3334);
+  CHECK(u[5].begin == 3334);
+  CHECK(u[5].end == 4001);
+  for (std::size_t k = 1; k < u.size(); ++k) CHECK(u[k].begin == u[k - 1].end);
+  REQUIRE_THROWS_WITH(holdout_tail_blocks(3600, 5.0 / 6.0, 1), Catch::Contains("folds = 1"));
+  REQUIRE_THROWS_AS(holdout_tail_blocks(3, 0.5, 6), rcnav::InvalidArgument);
+}
+
+TEST_CASE("cross-validation on states harvested once: the held-out split is the last fold", "[cv]") {
+  Rng rng(9);
+  const Index T = 1500;
+  MatrixXd U(T, 1);
+  std::vector<int> labels(T);
+  double level = 1.0;
+  for (Index t = 0; t < T; ++t) {
+    if (t % 50 == 0) level = rng.sign();
+    U(t, 0) = level + 0.1 * rng.normal();
+    labels[static_cast<std::size_t>(t)] = level > 0 ? 1 : 0;
+  }
+  const MatrixXd eval = one_vs_all(labels, 2);
+  ReservoirSpec s;
+  s.size = 25;
+  s.downsample = 3;
+  s.warmup = 7;
+  s.output_function = OutputFunction::Wta;
+  const Esn esn = Esn::generate(s, 1, 2);
+  const HarvestedSeries states = harvest_series(esn, U);
+  CHECK(states.length == T);
+  CHECK(states.z.rows() == 500);
+  const MatrixXd train_rr = downsample(s, fisher_relabel(eval));
+  CrossValidationOptions o;
+  o.folds = 5;
+  const CrossValidationResult all = cross_validate_series(esn, states, train_rr, eval, o);
+  REQUIRE(all.folds.size() == 5);
+  // The harvesting entry point gives the same folds.
+  const CrossValidationResult inside = cross_validate(esn, U, fisher_relabel(eval), eval, o);
+  CHECK(inside.mean_test.classification_rate == all.mean_test.classification_rate);
+  CHECK(inside.mean_train.correct == all.mean_train.correct);
+
+  o.first_fold = 4;
+  const CrossValidationResult last = cross_validate_series(esn, states, train_rr, eval, o);
+  REQUIRE(last.folds.size() == 1);
+  CHECK(last.folds[0].test == all.folds[4].test);
+  CHECK(last.folds[0].test_scores.correct == all.folds[4].test_scores.correct);
+  CHECK(last.folds[0].train.correct == all.folds[4].train.correct);
+  CHECK(last.last_readout.weights == all.last_readout.weights);
+  CHECK(last.last_test_outputs == all.last_test_outputs);
+  CHECK(last.last_test_outputs.rows() == last.folds[0].scored.size());
+  CHECK(last.folds[0].scored.end == T);
+
+  o.first_fold = 5;
+  CHECK_THROWS_WITH(cross_validate_series(esn, states, train_rr, eval, o), Catch::Contains("first fold: 5"));
+  o.first_fold = 0;
+  o.folds = 494;  // 493 rows after the warm-up
+  CHECK_THROWS_WITH(cross_validate_series(esn, states, train_rr, eval, o), Catch::Contains("493 rows"));
+  o.folds = 5;
+  CHECK_THROWS_WITH(cross_validate_series(esn, states, train_rr, eval.topRows(T - 1), o),
+                    Catch::Contains("eval targets"));
 }

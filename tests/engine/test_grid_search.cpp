@@ -65,7 +65,8 @@ TEST_CASE("make_statistic: mean, sample std, NaN skipped", "[grid]") {
   CHECK(s.n == 4);
   CHECK(s.mean == Approx(2.5));
   CHECK(s.std == Approx(std::sqrt(5.0 / 3)));
-  CHECK(make_statistic({7}).std == 0.0);
+  CHECK(make_statistic({7}).mean == 7.0);
+  CHECK(std::isnan(make_statistic({7}).std));  // a sample std needs two values
   CHECK(make_statistic({}).n == 0);
 }
 

@@ -21,7 +21,7 @@ namespace rcnav::engine {
 
 struct Statistic {
   double mean = std::numeric_limits<double>::quiet_NaN();
-  double std = std::numeric_limits<double>::quiet_NaN();  // sample std (n - 1); 0 for n = 1
+  double std = std::numeric_limits<double>::quiet_NaN();  // sample std (n - 1); NaN for n < 2
   int n = 0;
 };
 // Of finite values only (NaN entries are skipped and not counted in n).
@@ -37,8 +37,18 @@ using ReservoirEvaluator = std::function<MetricValues(const ReservoirSpec& spec,
 using ScalarEvaluator = std::function<double(const ReservoirSpec& spec, int reservoir)>;
 
 struct ParallelOptions {
-  int threads = 0;  // TBB threads for this call (0 = rcnav::thread_count())
+  int threads = 0;  // TBB threads for this call (0 = the calling arena: rcnav::thread_count() at top level)
 };
+
+// The parallel loop behind evaluate_over_reservoirs and grid_search, for callers that keep
+// richer per-reservoir results than MetricValues: body(r) for r in [0, count) as TBB tasks
+// (on options.threads threads; 0 = the calling arena's), each task's kernels serial
+// (SerialKernelScope); after_each (may be empty) runs once per finished r, on the worker.
+// Results must go to per-r slots, so the outcome does not depend on the schedule. count = 0
+// does nothing; count < 0 throws InvalidArgument.
+void for_each_reservoir(int count, const std::function<void(int)>& body,
+                        const std::function<void()>& after_each = {},
+                        const ParallelOptions& options = {});
 
 // Runs fn for n_reservoirs seeds in parallel; statistic per metric name (a metric missing
 // from some reservoirs counts only where present).
@@ -63,7 +73,7 @@ struct GridPoint {
 
 struct GridSearchOptions {
   int n_reservoirs = 30;
-  int threads = 0;  // 0 = rcnav::thread_count()
+  int threads = 0;  // 0 = the calling arena: rcnav::thread_count() at top level
 };
 
 // The Cartesian product of the axes applied to base; every point is validated before any

@@ -83,6 +83,12 @@ TrainingSums accumulate_training_sums(const Esn& esn, std::span<const MatrixXd> 
                                       std::span<const MatrixXd> targets,
                                       const TrainOptions& options = {});
 
+// Solves (2.19) from Gram sums alone, with the model's spec.ridge (or `lambda` when >= 0) and
+// the bias column unpenalised. Throws NumericalError for a singular least-squares problem
+// unless allow_singular.
+Readout solve_readout(const Esn& esn, const kernels::GramAccumulator& gram, double lambda = -1.0,
+                      bool allow_singular = false);
+
 // Solves (2.19) with the model's spec.ridge (or `lambda` when >= 0). Throws NumericalError
 // for a singular least-squares problem unless options.allow_singular.
 Readout solve_readout(const Esn& esn, const TrainingSums& sums, double lambda = -1.0,

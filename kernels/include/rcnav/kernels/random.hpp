@@ -11,6 +11,7 @@
 // never draws from another task's stream, so results do not depend on thread count or order.
 #include <cstdint>
 #include <initializer_list>
+#include <span>
 #include <string_view>
 
 namespace rcnav {
@@ -20,6 +21,8 @@ std::uint64_t mix64(std::uint64_t x) noexcept;
 
 // Seed of a sub-stream: folds each element of `path` into `base` with mix64.
 std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_t> path) noexcept;
+// The same for a path built at run time.
+std::uint64_t derive_seed(std::uint64_t base, std::span<const std::uint64_t> path) noexcept;
 
 // Stable 64-bit hash of a name (FNV-1a), e.g. to put an experiment ID in a seed path.
 std::uint64_t hash_name(std::string_view name) noexcept;
