@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/classification_task.hpp"
+#include "common/protocol.hpp"
+#include "common/classification_task.hpp"
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/random.hpp"
@@ -114,7 +114,7 @@ TEST_CASE("the leak comparison runs the same weights with and without leak", "[c
     u(t, 1) = rng.normal();
     u(t, 2) = std::sin(0.01 * static_cast<double>(t));
   }
-  const ch4::ClassData data = ch4::make_class_data(u, cls, {1, 2, 3}, ch4::Relabel::None);
+  const ClassData data = make_class_data(u, cls, {1, 2, 3}, Relabel::None);
   rcnav::engine::ReservoirSpec pooled;
   pooled.size = 24;
   pooled.warmup = 5;
@@ -122,19 +122,19 @@ TEST_CASE("the leak comparison runs the same weights with and without leak", "[c
   pooled.output_function = rcnav::engine::OutputFunction::Wta;
   pooled.pools = {{0.5, 0, 0.1}, {0.5, 0, 1.0}};
   const std::uint64_t seed = 99;
-  const auto runs = ch4::compare_leak(pooled, data, {3, 2, 1}, 2, seed, nullptr);
+  const auto runs = compare_leak(pooled, data, {3, 2, 1}, 2, seed, nullptr);
   REQUIRE(runs.plain.size() == 2);
   REQUIRE(runs.cv.size() == 1);
   for (int r = 0; r < 2; ++r) {
     auto plain = pooled;
     plain.pools.clear();
     plain.leak = 1.0;
-    plain.seed = ch4::reservoir_seed(seed, r);
+    plain.seed = reservoir_seed(seed, r);
     auto leaky = pooled;
     leaky.seed = plain.seed;
-    REQUIRE(runs.plain[static_cast<std::size_t>(r)].test_cr == ch4::run_classification(plain, data, 3, 2).test_cr);
-    REQUIRE(runs.leak[static_cast<std::size_t>(r)].test_cr == ch4::run_classification(leaky, data, 3, 2).test_cr);
-    if (r == 0) REQUIRE(runs.cv[0] == ch4::run_classification(leaky, data, 3, 0).test_cr);
+    REQUIRE(runs.plain[static_cast<std::size_t>(r)].test_cr == run_classification(plain, data, 3, 2).test_cr);
+    REQUIRE(runs.leak[static_cast<std::size_t>(r)].test_cr == run_classification(leaky, data, 3, 2).test_cr);
+    if (r == 0) REQUIRE(runs.cv[0] == run_classification(leaky, data, 3, 0).test_cr);
   }
   // The pools make a difference (the comparison is not of one network with itself).
   REQUIRE(runs.plain[0].train_cr != runs.leak[0].train_cr);
@@ -142,10 +142,10 @@ TEST_CASE("the leak comparison runs the same weights with and without leak", "[c
 
 TEST_CASE("steps to the nearest label change", "[ch4]") {
   // Changes at t = 3 (1 -> 2) and t = 5 (2 -> 3).
-  REQUIRE(ch4::steps_to_label_change({1, 1, 1, 2, 2, 3}) == std::vector<long>{3, 2, 1, 0, 1, 0});
-  const auto none = ch4::steps_to_label_change({4, 4, 4});
+  REQUIRE(steps_to_label_change({1, 1, 1, 2, 2, 3}) == std::vector<long>{3, 2, 1, 0, 1, 0});
+  const auto none = steps_to_label_change({4, 4, 4});
   for (long d : none) REQUIRE(d > 3);
-  REQUIRE(ch4::steps_to_label_change({}).empty());
+  REQUIRE(steps_to_label_change({}).empty());
 }
 
 TEST_CASE("bad E2 configs fail with clear errors", "[ch4][epuck]") {

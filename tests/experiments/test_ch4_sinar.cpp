@@ -13,7 +13,7 @@
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/sinar_recording.hpp"
 #include "experiment_runs.hpp"
 #include "ring_world.hpp"
 
@@ -206,14 +206,14 @@ TEST_CASE("the navigator keeps capturing S6's targets, the explorer mostly wande
   register_builtin_experiments();
   const auto explorer = make_config(*find_experiment("ch4.loc.S6"), Protocol::Full, {"controller.kind=explorer"});
   const auto navigator = make_config(*find_experiment("ch4.loc.S6"), Protocol::Full, {});
-  REQUIRE(ch4::controller_kind(navigator) == "navigator");
-  const auto geometry = ch4::load_geometry(navigator);
-  const auto by_navigator = ch4::record_run(navigator, geometry, 3, 30000);
-  const auto by_explorer = ch4::record_run(explorer, geometry, 3, 30000);
+  REQUIRE(controller_kind(navigator) == "navigator");
+  const auto geometry = load_geometry(navigator);
+  const auto by_navigator = record_run(navigator, geometry, 3, 30000);
+  const auto by_explorer = record_run(explorer, geometry, 3, 30000);
   REQUIRE(by_navigator.captures() >= 8);
   REQUIRE(by_navigator.captures() >= 2 * std::max<std::int64_t>(1, by_explorer.captures()));
   // Same seed, same run: the navigator's recording is deterministic.
-  const auto again = ch4::record_run(navigator, geometry, 3, 30000);
+  const auto again = record_run(navigator, geometry, 3, 30000);
   REQUIRE(again.distance() == by_navigator.distance());
 }
 

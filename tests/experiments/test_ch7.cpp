@@ -169,22 +169,3 @@ TEST_CASE("the RC-SFA-ICA pipeline localises from inputs that depend smoothly on
   CHECK(away.test_unvisited == Approx(5000.0 / 5002.0));
 }
 
-TEST_CASE("cross-validation blocks of chapter 7 end with the thesis's held-out sixth", "[ch7]") {
-  using rcnav::experiments::ch7::cross_validation_blocks;
-  const auto b = cross_validation_blocks(3600, 5.0 / 6.0, 6);
-  REQUIRE(b.size() == 6);
-  for (int k = 0; k < 6; ++k) {
-    CHECK(b[static_cast<std::size_t>(k)].begin == 600 * k);
-    CHECK(b[static_cast<std::size_t>(k)].end == 600 * (k + 1));
-  }
-  // Uneven: 4,001 samples, n_train = floor(4001 * 5 / 6) = 3334, split into 5 blocks before it.
-  const auto u = cross_validation_blocks(4001, 5.0 / 6.0, 6);
-  CHECK(u[0].begin == 0);
-  CHECK(u[0].end == 666);
-  CHECK(u[4].end == 3334);
-  CHECK(u[5].begin == 3334);
-  CHECK(u[5].end == 4001);
-  for (std::size_t k = 1; k < u.size(); ++k) CHECK(u[k].begin == u[k - 1].end);
-  REQUIRE_THROWS_WITH(cross_validation_blocks(3600, 5.0 / 6.0, 1), Catch::Contains("folds = 1"));
-  REQUIRE_THROWS_AS(cross_validation_blocks(3, 0.5, 6), rcnav::InvalidArgument);
-}

@@ -7,7 +7,7 @@
 #include <optional>
 #include <sstream>
 
-#include "ch4/ch4_common.hpp"
+#include "common/protocol.hpp"
 #include "rcnav/experiments/config.hpp"
 #include "rcnav/experiments/progress.hpp"
 #include "rcnav/experiments/registry.hpp"
@@ -259,12 +259,12 @@ TEST_CASE("progress counts stages of work without running past its total", "[pro
   // Two reservoir loops on one progress (as ch7.sfa.S6dyn and its static comparison run).
   rcnav::experiments::Progress q("test", 0, /*quiet=*/true);
   int calls = 0;
-  rcnav::experiments::ch4::for_each_reservoir(4, &q, [&](int) {});
+  for_each_reservoir(4, &q, [&](int) {});
   REQUIRE(q.total() == 4);
-  rcnav::experiments::ch4::for_each_reservoir(4, &q, [&](int) {});
+  for_each_reservoir(4, &q, [&](int) {});
   REQUIRE(q.done() == 8);
   REQUIRE(q.total() == 8);
-  rcnav::experiments::ch4::for_each_reservoir(0, nullptr, [&](int) { ++calls; });
+  for_each_reservoir(0, nullptr, [&](int) { ++calls; });
   REQUIRE(calls == 0);
 }
 

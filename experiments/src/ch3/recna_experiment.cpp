@@ -86,7 +86,7 @@ ResultRow make_row(const std::string& metric, const std::string& unit, const std
   row.metric = metric;
   row.unit = unit;
   row.thesis = thesis;
-  const auto m = mean_std(values);
+  const auto m = make_statistic(values);
   row.rcnav_mean = m.mean;
   row.rcnav_std = m.std;
   row.n = static_cast<int>(values.size());
@@ -100,12 +100,6 @@ std::vector<double> percent_of(const std::vector<bool>& flags) {
 }
 
 }  // namespace
-
-std::string RecnaExperiment::measures() const {
-  return "RECNA: EE/TS behaviours from one reservoir; NMSE, captures, collisions vs n_r (Table 3.3)";
-}
-
-std::string RecnaExperiment::default_config() const { return std::string(embedded_config("ch3.recna")); }
 
 ExperimentResult RecnaExperiment::run(const RunContext& context) const {
   const Config& c = context.config;
@@ -152,7 +146,7 @@ ExperimentResult RecnaExperiment::run(const RunContext& context) const {
     o.train_nmse = report.train_nmse(0);
 
     const bool traced = o.size == s.figure_size && o.run == 0;
-    EsnController net(esn, layout);
+    EsnController net = sinar_esn_controller(esn, layout);
     // The plotted run records states through a wrapper; actions are the network's own.
     std::int64_t step = 0;
     Rng pick(derive_seed(context.seed, {kFigure}));
@@ -330,7 +324,7 @@ ExperimentResult RecnaExperiment::run(const RunContext& context) const {
   }
 
   // --- claims ---
-  const auto mean = [](const std::vector<double>& v) { return mean_std(v).mean; };
+  const auto mean = [](const std::vector<double>& v) { return make_statistic(v).mean; };
   {
     std::string ev;
     for (std::size_t i = 0; i < s.sizes.size(); ++i)
@@ -451,5 +445,7 @@ ExperimentResult RecnaExperiment::run(const RunContext& context) const {
   d["reservoir_states"] = state_json;
   return result;
 }
+
+std::shared_ptr<const Experiment> make_recna() { return std::make_shared<RecnaExperiment>(); }
 
 }  // namespace rcnav::experiments::ch3

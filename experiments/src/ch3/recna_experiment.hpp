@@ -3,16 +3,13 @@
 // with a behaviour-selection input, then driving the robot in closed loop with a behaviour
 // switch every 5,000 steps. Table 3.3 per reservoir size, the memoryless baseline, the S2
 // generalisation test, and Figs 3.4-3.9. docs/ch3.md describes choices and criteria.
-#include "rcnav/experiments/experiment.hpp"
+#include "rcnav/experiments/registry.hpp"
 
 namespace rcnav::experiments::ch3 {
 
-class RecnaExperiment final : public Experiment {
+class RecnaExperiment final : public CatalogueExperiment {
  public:
-  std::string id() const override { return "ch3.recna"; }
-  int chapter() const override { return 3; }
-  std::string measures() const override;
-  std::string default_config() const override;
+  RecnaExperiment() : CatalogueExperiment("ch3.recna") {}
   ExperimentResult run(const RunContext& context) const override;
 };
 

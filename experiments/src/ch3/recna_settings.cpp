@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "common/protocol.hpp"
 #include "rcnav/kernels/error.hpp"
 
 namespace rcnav::experiments::ch3 {
@@ -21,20 +22,10 @@ RecnaSettings RecnaSettings::from(const Config& c) {
 
   s.steps_per_behaviour = c.integer_in("data.steps_per_behaviour", 200, 100000000);
 
-  auto& r = s.spec;
-  r.reservoir_fraction = c.number("reservoir.reservoir_fraction");
-  r.spectral_radius = c.number("reservoir.spectral_radius");
-  r.input_fraction = c.number("reservoir.input_fraction");
-  r.input_scaling = c.number("reservoir.input_scaling");
-  r.bias = c.boolean("reservoir.bias");
-  r.bias_fraction = c.number("reservoir.bias_fraction");
-  r.bias_scaling = c.number("reservoir.bias_scaling");
-  r.leak = c.number("reservoir.leak");
-  r.readout_input = c.boolean("reservoir.readout_input");
-  engine::set_field(r, "distribution", c.string("reservoir.distribution"));
-  r.ridge = c.number("reservoir.ridge");
-  r.warmup = c.integer_in("reservoir.warmup", 0, s.steps_per_behaviour / 2);
-  r.feedback = false;
+  // Table 3.2: every [reservoir] key but `sizes` is a ReservoirSpec field.
+  s.spec = reservoir_from_config(c, "reservoir", {"sizes"});
+  (void)c.integer_in("reservoir.warmup", 0, s.steps_per_behaviour / 2);  // half a teacher stage at most
+  s.spec.feedback = false;
   for (auto n : c.integers("reservoir.sizes")) {
     if (n < 1 || n > 20000) throw InvalidArgument(fmt::format("reservoir.sizes: {} must be in [1, 20000]", n));
     s.sizes.push_back(n);
@@ -43,8 +34,8 @@ RecnaSettings RecnaSettings::from(const Config& c) {
   std::sort(s.sizes.begin(), s.sizes.end());
   if (std::adjacent_find(s.sizes.begin(), s.sizes.end()) != s.sizes.end())
     throw InvalidArgument("reservoir.sizes: sizes must be distinct");
-  r.size = s.sizes.front();
-  r.validate();
+  s.spec.size = s.sizes.front();
+  s.spec.validate();
 
   s.schedule.steps = c.integer("test.steps");
   s.schedule.switch_every = c.integer("test.switch_every");

@@ -34,21 +34,6 @@ MatrixXd recording_targets(const sims::Recording& rec, Index outputs) {
   return y;
 }
 
-MeanStd mean_std(const std::vector<double>& values) {
-  MeanStd m;
-  if (values.empty()) return {NAN, NAN};
-  for (double v : values) m.mean += v;
-  m.mean /= static_cast<double>(values.size());
-  if (values.size() < 2) {
-    m.std = NAN;
-    return m;
-  }
-  double ss = 0.0;
-  for (double v : values) ss += (v - m.mean) * (v - m.mean);
-  m.std = std::sqrt(ss / static_cast<double>(values.size() - 1));
-  return m;
-}
-
 double mean_abs_step(const std::vector<double>& signal) {
   if (signal.size() < 2) return NAN;
   double s = 0.0;

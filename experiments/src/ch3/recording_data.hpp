@@ -6,6 +6,7 @@
 #include "sensor_inputs.hpp"
 #include "rcnav/kernels/types.hpp"
 #include "rcnav/sims/recording.hpp"
+#include "common/protocol.hpp"  // Statistic, make_statistic
 
 namespace rcnav::experiments::ch3 {
 
@@ -14,12 +15,6 @@ MatrixXd recording_inputs(const sims::Recording& rec, const InputLayout& layout)
 // T x outputs: the commanded turn (degrees) and, for outputs == 2, speed (d.u. per step).
 MatrixXd recording_targets(const sims::Recording& rec, Index outputs);
 
-// Mean and sample standard deviation (NaN for fewer than 2 values).
-struct MeanStd {
-  double mean = 0.0;
-  double std = 0.0;
-};
-MeanStd mean_std(const std::vector<double>& values);
 
 // Mean absolute difference of consecutive values: how jittery a control signal is.
 double mean_abs_step(const std::vector<double>& signal);

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include "common/protocol.hpp"
 #include "network_controllers.hpp"
 #include "plots.hpp"
 #include "recording_data.hpp"
@@ -70,20 +71,11 @@ struct TmazeSettings {
     s.episode.start_jitter = c.number_in("episode.start_jitter", 0.0, 1000.0);
     s.episode.heading_jitter_deg = c.number_in("episode.heading_jitter_deg", 0.0, 180.0);
     s.episode.validate();
-    auto& r = s.spec;
-    r.size = c.integer_in("reservoir.size", 1, 20000);
-    r.reservoir_fraction = c.number("reservoir.reservoir_fraction");
-    r.spectral_radius = c.number("reservoir.spectral_radius");
-    r.input_fraction = c.number("reservoir.input_fraction");
-    r.input_scaling = c.number("reservoir.input_scaling");
-    r.bias = c.boolean("reservoir.bias");
-    r.leak = c.number("reservoir.leak");
-    r.readout_input = c.boolean("reservoir.readout_input");
-    engine::set_field(r, "distribution", c.string("reservoir.distribution"));
-    r.ridge = c.number("reservoir.ridge");
-    r.warmup = s.episode.warmup;  // the still warm-up is what the readout never sees
-    r.feedback = false;
-    r.validate();
+    // Table 3.4: every [reservoir] key is a ReservoirSpec field.
+    s.spec = reservoir_from_config(c);
+    s.spec.warmup = s.episode.warmup;  // the still warm-up is what the readout never sees
+    s.spec.feedback = false;
+    s.spec.validate();
     s.reservoirs = reservoirs_override > 0 ? reservoirs_override
                                            : static_cast<int>(c.integer_in("protocol.reservoirs", 1, 10000));
     s.runs = static_cast<int>(c.integer_in("protocol.runs", 2, 100000));
@@ -117,12 +109,6 @@ struct Condition {
 Side side_of_run(int run) { return run % 2 == 0 ? Side::Left : Side::Right; }
 
 }  // namespace
-
-std::string TmazeExperiment::measures() const {
-  return "T-maze A/B, 3/7 sensors, 1/5 % noise: % correct arm (Tables 3.5, 3.6)";
-}
-
-std::string TmazeExperiment::default_config() const { return std::string(embedded_config("ch3.tmaze")); }
 
 ExperimentResult TmazeExperiment::run(const RunContext& context) const {
   const Config& c = context.config;
@@ -178,7 +164,7 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
     spec.seed = derive_seed(context.seed, {r, task / static_cast<std::size_t>(s.reservoirs)});
     engine::Esn esn = engine::Esn::generate(spec, layout.size(), 2);
     esn.set_readout(engine::train_readout(esn, inputs, targets));
-    EsnController net(esn, layout);
+    EsnController net = sinar_esn_controller(esn, layout);
     for (std::size_t v = 0; v < n_noise; ++v) {
       sims::sinar::SinarSim sim(geos[q.maze], s.robot(s.sensors[q.model], s.test_noise[v]), 0);
       for (int run = 0; run < s.runs; ++run) {
@@ -211,7 +197,7 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
     for (const auto& q : cond)
       for (int side = 0; side < 2; ++side) {
         const auto vals = pct(v, q, side);
-        const auto m = mean_std(vals);
+        const auto m = make_statistic(vals);
         ResultRow row;
         row.experiment = "ch3.tmaze";
         row.metric = fmt::format("maze {}, {} sensors, {} goal, {:g} % noise", s.labels[q.maze], s.sensors[q.model],
@@ -233,7 +219,7 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
     std::vector<double> steps;
     for (const auto& q : cond)
       if (q.maze == m) steps.insert(steps.end(), q.driver_steps.begin(), q.driver_steps.end());
-    const auto ms = mean_std(steps);
+    const auto ms = make_statistic(steps);
     ResultRow row;
     row.experiment = "ch3.tmaze";
     row.metric = fmt::format("rule-driver run length, maze {}", s.labels[m]);
@@ -251,7 +237,7 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
   // --- claims: compare mean(left, right) success cell by cell ---
   auto cell = [&](std::size_t v, std::size_t maze, std::size_t model) {
     const auto& q = cond[maze * s.sensors.size() + model];
-    return 0.5 * (mean_std(pct(v, q, 0)).mean + mean_std(pct(v, q, 1)).mean);
+    return 0.5 * (make_statistic(pct(v, q, 0)).mean + make_statistic(pct(v, q, 1)).mean);
   };
   const auto model_of = [&](int n) {
     return static_cast<std::size_t>(std::find(s.sensors.begin(), s.sensors.end(), n) - s.sensors.begin());
@@ -330,5 +316,7 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
   result.details["runs_per_side"] = half;
   return result;
 }
+
+std::shared_ptr<const Experiment> make_tmaze() { return std::make_shared<TmazeExperiment>(); }
 
 }  // namespace rcnav::experiments::ch3

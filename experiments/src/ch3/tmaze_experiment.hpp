@@ -4,16 +4,13 @@
 // robot in closed loop with the sign on the left or the right; the % of runs ending in the
 // correct arm gives Tables 3.5 (1 % sensor noise) and 3.6 (5 %), and the end positions give
 // Figs 3.14 / 3.15. docs/ch3.md describes choices and criteria.
-#include "rcnav/experiments/experiment.hpp"
+#include "rcnav/experiments/registry.hpp"
 
 namespace rcnav::experiments::ch3 {
 
-class TmazeExperiment final : public Experiment {
+class TmazeExperiment final : public CatalogueExperiment {
  public:
-  std::string id() const override { return "ch3.tmaze"; }
-  int chapter() const override { return 3; }
-  std::string measures() const override;
-  std::string default_config() const override;
+  TmazeExperiment() : CatalogueExperiment("ch3.tmaze") {}
   ExperimentResult run(const RunContext& context) const override;
 };
 

@@ -14,12 +14,12 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/classification_task.hpp"
-#include "ch4/epuck_data.hpp"
-#include "ch4/experiments.hpp"
-#include "ch4/figures.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/protocol.hpp"
+#include "common/classification_task.hpp"
+#include "common/epuck_recording.hpp"
+#include "rcnav/experiments/registry.hpp"
+#include "common/figures.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/experiments/configs.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
@@ -50,15 +50,10 @@ std::string pools_text(const engine::ReservoirSpec& spec) {
   return spec.pools.empty() ? fmt::format("leak {}", spec.leak) : fmt::format("{} pools, leak {}", spec.pools.size(), rates);
 }
 
-class EpuckLocalisation final : public Experiment {
+class EpuckLocalisation final : public CatalogueExperiment {
  public:
-  EpuckLocalisation(std::string id, Target target, Figures figures, std::string why, std::string measures)
-      : id_(std::move(id)), target_(target), figures_(std::move(figures)), why_(std::move(why)),
-        measures_(std::move(measures)) {}
-  std::string id() const override { return id_; }
-  int chapter() const override { return 4; }
-  std::string measures() const override { return measures_; }
-  std::string default_config() const override { return std::string(embedded_config(id_)); }
+  EpuckLocalisation(std::string id, Target target, Figures figures, std::string why)
+      : CatalogueExperiment(std::move(id)), target_(target), figures_(std::move(figures)), why_(std::move(why)) {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
@@ -67,7 +62,7 @@ class EpuckLocalisation final : public Experiment {
     const auto blocks = block_protocol(cfg, n);
     const int folds = blocks.folds, cv_n = blocks.cv_reservoirs;
     const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
-    const auto run = record_epuck_run(cfg, derive_seed(c.seed, {hash_name(id_), 1}), steps);
+    const auto run = record_epuck_run(cfg, data_seed(c, {kRecording}), steps);
     const auto& rec = run.recording;
     const bool rooms = target_ == Target::Rooms;
     const auto labels = rooms ? room_labels(run.world.map()) : location_labels(run.world.map());
@@ -82,13 +77,13 @@ class EpuckLocalisation final : public Experiment {
     ExperimentResult res;
     const std::string env = cfg.string("world.map");
     const std::string pooled = pools_text(leak_spec);
-    const Stat no = add_cr_rows(res, id_, runs.plain, "leak no", cfg, rooms ? "" : "noleak", why_);
+    const Statistic no = add_cr_rows(res, id(), runs.plain, "leak no", cfg, rooms ? "" : "noleak", why_);
     const std::string yes_tag = fmt::format("leak yes({}), {}", std::max<std::size_t>(leak_spec.pools.size(), 1), pooled);
-    const Stat yes = add_cr_rows(res, id_, runs.leak, yes_tag, cfg, "leak", why_);
+    const Statistic yes = add_cr_rows(res, id(), runs.leak, yes_tag, cfg, "leak", why_);
     if (cv_n > 0) {
-      auto row = make_row(id_, fmt::format("test CR over all {} blocks (cross-validated, {}, first {} reservoirs)", folds,
+      auto row = make_row(id(), fmt::format("test CR over all {} blocks (cross-validated, {}, first {} reservoirs)", folds,
                                            pooled, cv_n),
-                          "%", stat_of(runs.cv), cfg, "thesis.test_cr_leak", "thesis.test_std_leak");
+                          "%", make_statistic(runs.cv), cfg, "thesis.test_cr_leak", "thesis.test_std_leak");
       note_if_notable(row, why_);
       res.rows.push_back(row);
     }
@@ -97,7 +92,7 @@ class EpuckLocalisation final : public Experiment {
       const std::string& figure = leaky ? figures_.leak : figures_.plain;
       if (figure.empty()) continue;
       const auto& o = (leaky ? runs.leak : runs.plain)[0];
-      auto row = make_row(id_, fmt::format("single-run test CR ({}, {})", figure, leaky ? pooled : "leak no"), "%",
+      auto row = make_row(id(), fmt::format("single-run test CR ({}, {})", figure, leaky ? pooled : "leak no"), "%",
                           {o.test_cr, NAN, 1}, cfg, leaky ? "thesis.single_run_cr_leak" : "thesis.single_run_cr_noleak");
       note_if_notable(row, why_);
       res.rows.push_back(row);
@@ -138,9 +133,9 @@ class EpuckLocalisation final : public Experiment {
     const auto thesis_tp = cfg.has("thesis.room_tp") ? cfg.numbers("thesis.room_tp") : std::vector<double>{};
     std::vector<VectorXd> held_out;
     for (const auto& o : runs.leak) held_out.push_back(o.test_tp);
-    add_tp_rows(res, id_, held_out, labels, "test TP room ", "", thesis_tp, cfg, why_);
+    add_tp_rows(res, id(), held_out, labels, "test TP room ", "", thesis_tp, cfg, why_);
     if (!runs.cv_tp.empty())
-      add_tp_rows(res, id_, runs.cv_tp, labels, "test TP room ", " (all blocks, cross-validated)", thesis_tp, cfg, why_);
+      add_tp_rows(res, id(), runs.cv_tp, labels, "test TP room ", " (all blocks, cross-validated)", thesis_tp, cfg, why_);
   }
 
   // The thesis: "most of [the mispredictions] are at the transitions between rooms". Passes
@@ -165,10 +160,9 @@ class EpuckLocalisation final : public Experiment {
                                       share, wrong, window, base)});
   }
 
-  std::string id_;
   Target target_;
   Figures figures_;
-  std::string why_, measures_;
+  std::string why_;
 };
 
 }  // namespace
@@ -182,19 +176,16 @@ constexpr const char* kWhyE3 =
 
 std::shared_ptr<const Experiment> make_location_e2() {
   return std::make_shared<EpuckLocalisation>("ch4.loc.E2", Target::Locations, Figures{"Fig. 4.13(a)", "Fig. 4.13(b)"},
-                                             kWhyE2, "location detection, 30 locations in E2 with 3 leak pools (Table 4.7)");
+                                             kWhyE2);
 }
 std::shared_ptr<const Experiment> make_location_e3() {
-  return std::make_shared<EpuckLocalisation>("ch4.loc.E3", Target::Locations, Figures{"", "Fig. 4.14"}, kWhyE3,
-                                             "location detection, 34 locations in E3 (real e-puck stand-in)");
+  return std::make_shared<EpuckLocalisation>("ch4.loc.E3", Target::Locations, Figures{"", "Fig. 4.14"}, kWhyE3);
 }
 std::shared_ptr<const Experiment> make_room_e2() {
-  return std::make_shared<EpuckLocalisation>("ch4.room.E2", Target::Rooms, Figures{"", "Fig. 4.15"}, kWhyE2,
-                                             "room detection in E2: CR and per-room TP (Table 4.8)");
+  return std::make_shared<EpuckLocalisation>("ch4.room.E2", Target::Rooms, Figures{"", "Fig. 4.15"}, kWhyE2);
 }
 std::shared_ptr<const Experiment> make_room_e3() {
-  return std::make_shared<EpuckLocalisation>("ch4.room.E3", Target::Rooms, Figures{"", "Fig. 4.16"}, kWhyE3,
-                                             "room detection in E3 (real e-puck stand-in, Table 4.8)");
+  return std::make_shared<EpuckLocalisation>("ch4.room.E3", Target::Rooms, Figures{"", "Fig. 4.16"}, kWhyE3);
 }
 
 }  // namespace rcnav::experiments::ch4

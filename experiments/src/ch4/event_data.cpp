@@ -3,8 +3,8 @@
 #include <chrono>
 #include <string>
 
-#include "ch4/epuck_data.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/epuck_recording.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/kernels/error.hpp"
 
 namespace rcnav::experiments::ch4 {

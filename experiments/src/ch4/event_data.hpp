@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ch4/classification_task.hpp"
+#include "common/classification_task.hpp"
 #include "rcnav/experiments/config.hpp"
 
 namespace rcnav::experiments::ch4 {

@@ -5,34 +5,28 @@
 #include <chrono>
 #include <cmath>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/classification_task.hpp"
+#include "common/protocol.hpp"
+#include "common/classification_task.hpp"
 #include "ch4/event_data.hpp"
-#include "ch4/experiments.hpp"
-#include "ch4/figures.hpp"
+#include "rcnav/experiments/registry.hpp"
+#include "common/figures.hpp"
 #include "rcnav/experiments/configs.hpp"
 #include "rcnav/kernels/random.hpp"
 
 namespace rcnav::experiments::ch4 {
 namespace {
 
-class EventDetection final : public Experiment {
+class EventDetection final : public CatalogueExperiment {
  public:
   EventDetection(std::string id, std::string env, std::string figure)
-      : id_(std::move(id)), env_(std::move(env)), figure_(std::move(figure)) {}
-  std::string id() const override { return id_; }
-  int chapter() const override { return 4; }
-  std::string measures() const override {
-    return "event detection in " + env_ + ": CR and per-event TP (Table 4.3)";
-  }
-  std::string default_config() const override { return std::string(embedded_config(id())); }
+      : CatalogueExperiment(std::move(id)), env_(std::move(env)), figure_(std::move(figure)) {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
     const auto spec0 = reservoir_from_config(cfg);
-    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 1, 1000));
+    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 2, 1000));
     const int n = reservoir_count(c);
-    const EventData ed = record_event_data(cfg, derive_seed(c.seed, {hash_name(id()), 1}));
+    const EventData ed = record_event_data(cfg, data_seed(c, {kRecording}));
     const auto& labels = ed.labels;
     const ClassData& data = ed.data;
     std::vector<ClassificationOutcome> outcome(static_cast<std::size_t>(n));
@@ -51,10 +45,10 @@ class EventDetection final : public Experiment {
       tp.push_back(o.test_tp);
     }
     const std::string why = "our " + env_ + " map, events and controller are re-creations of figures the thesis does not publish";
-    auto row = make_row(id(), "train CR", "%", stat_of(train), cfg, "thesis.train_cr");
+    auto row = make_row(id(), "train CR", "%", make_statistic(train), cfg, "thesis.train_cr");
     note_if_notable(row, why);
     res.rows.push_back(row);
-    row = make_row(id(), "test CR", "%", stat_of(test), cfg, "thesis.test_cr");
+    row = make_row(id(), "test CR", "%", make_statistic(test), cfg, "thesis.test_cr");
     note_if_notable(row, why);
     res.rows.push_back(row);
     add_tp_rows(res, id(), tp, labels, "test TP event ", "", cfg.numbers("thesis.event_tp"), cfg, why);
@@ -82,7 +76,7 @@ class EventDetection final : public Experiment {
   }
 
  private:
-  std::string id_, env_, figure_;
+  std::string env_, figure_;
 };
 
 }  // namespace

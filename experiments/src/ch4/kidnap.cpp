@@ -7,11 +7,11 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/classification_task.hpp"
-#include "ch4/experiments.hpp"
-#include "ch4/figures.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/protocol.hpp"
+#include "common/classification_task.hpp"
+#include "rcnav/experiments/registry.hpp"
+#include "common/figures.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/engine/classification.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/experiments/configs.hpp"
@@ -51,14 +51,9 @@ Recovery recovery(const std::vector<int>& truth, const std::vector<int>& pred, l
   return r;
 }
 
-class KidnapS6 final : public Experiment {
+class KidnapS6 final : public CatalogueExperiment {
  public:
-  std::string id() const override { return "ch4.kidnap.S6"; }
-  int chapter() const override { return 4; }
-  std::string measures() const override {
-    return "recovery of the location prediction after kidnapping in S6 (Fig. 4.17)";
-  }
-  std::string default_config() const override { return std::string(embedded_config(id())); }
+  KidnapS6() : CatalogueExperiment("ch4.kidnap.S6") {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
@@ -86,13 +81,13 @@ class KidnapS6 final : public Experiment {
     const bool turn = cfg.boolean("data.turn_input");
     const double max_turn = robot_from_config(cfg).max_turn_deg;
     const auto labels = location_labels(map);
-    const auto train_rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id()), 1}),
+    const auto train_rec = record_run(cfg, geometry, data_seed(c, {kRecording}),
                                       cfg.integer_in("data.steps", 1, 100'000'000));
     const ClassData train = make_class_data(sensor_inputs(train_rec, turn, max_turn),
                                             class_indices(train_rec.location(), labels), labels,
                                             parse_relabel(cfg.string("targets.relabel")));
     std::vector<int> from(at.size(), 0);
-    const auto test_rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id()), 2}), test_steps,
+    const auto test_rec = record_run(cfg, geometry, data_seed(c, {kSecondRecording}), test_steps,
                                      [&](std::int64_t t, sims::RobotSim& robot) {
                                        for (std::size_t i = 0; i < at.size(); ++i) {
                                          if (t != at[i]) continue;
@@ -112,14 +107,14 @@ class KidnapS6 final : public Experiment {
       auto spec = spec0;
       spec.seed = reservoir_seed(c.seed, r);
       const auto esn = engine::Esn::generate(spec, train.inputs.cols(), train.eval.cols());
-      const StateSeries s = harvest_series(esn, train.inputs);
+      const engine::HarvestedSeries s = engine::harvest_series(esn, train.inputs);
       const MatrixXd y_rr = engine::downsample(spec, train.train);
       const Index warm = std::min<Index>(spec.warmup, s.z.rows() - 1);
       kernels::GramAccumulator gram(s.z.cols(), y_rr.cols());
       gram.add(s.z.bottomRows(s.z.rows() - warm), y_rr.bottomRows(s.z.rows() - warm));
-      const auto readout = solve_readout_from(esn, gram);
-      const auto pred = predicted_labels(outputs_at_original_rate(esn, readout, harvest_series(esn, test_inputs)),
-                                         labels);
+      const auto readout = engine::solve_readout(esn, gram);
+      const engine::HarvestedSeries test = engine::harvest_series(esn, test_inputs);
+      const auto pred = predicted_labels(engine::upsample(spec, readout.predict_rows(test.z), test.length), labels);
       long correct = 0;
       for (std::size_t t = 0; t < pred.size(); ++t) correct += pred[t] == truth[t];
       test_cr[static_cast<std::size_t>(r)] = 100.0 * static_cast<double>(correct) / static_cast<double>(pred.size());
@@ -132,7 +127,7 @@ class KidnapS6 final : public Experiment {
     });
 
     ExperimentResult res;
-    res.rows.push_back(make_row(id(), "test CR of the kidnapping run", "%", stat_of(test_cr), cfg, ""));
+    res.rows.push_back(make_row(id(), "test CR of the kidnapping run", "%", make_statistic(test_cr), cfg, ""));
     nlohmann::json kidnaps = nlohmann::json::array();
     for (std::size_t i = 0; i < at.size(); ++i) {
       std::vector<double> steps, passed, recovered;
@@ -142,9 +137,9 @@ class KidnapS6 final : public Experiment {
         if (r[i].steps >= 0) passed.push_back(static_cast<double>(r[i].passed.size()) - 1.0);
       }
       const std::string tag = fmt::format("kidnap {} ({} -> {} at step {})", i + 1, from[i], to[i], at[i]);
-      res.rows.push_back(make_row(id(), tag + ": runs recovered", "%", stat_of(recovered), cfg, ""));
-      res.rows.push_back(make_row(id(), tag + ": steps until correct", "steps", stat_of(steps), cfg, ""));
-      auto row = make_row(id(), tag + ": locations passed before correct", "locations", stat_of(passed), cfg, "");
+      res.rows.push_back(make_row(id(), tag + ": runs recovered", "%", make_statistic(recovered), cfg, ""));
+      res.rows.push_back(make_row(id(), tag + ": steps until correct", "steps", make_statistic(steps), cfg, ""));
+      auto row = make_row(id(), tag + ": locations passed before correct", "locations", make_statistic(passed), cfg, "");
       if (i < thesis_passed.size()) row.thesis = thesis_passed[i];
       res.rows.push_back(row);
       const auto& r0 = rec[0][i];

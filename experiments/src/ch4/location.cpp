@@ -9,25 +9,20 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/classification_task.hpp"
-#include "ch4/experiments.hpp"
-#include "ch4/figures.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/protocol.hpp"
+#include "common/classification_task.hpp"
+#include "rcnav/experiments/registry.hpp"
+#include "common/figures.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/experiments/configs.hpp"
 #include "rcnav/kernels/random.hpp"
 
 namespace rcnav::experiments::ch4 {
 namespace {
 
-class LocationExperiment final : public Experiment {
+class LocationExperiment final : public CatalogueExperiment {
  public:
-  LocationExperiment(std::string id, std::string env, std::string measures)
-      : id_(std::move(id)), env_(std::move(env)), measures_(std::move(measures)) {}
-  std::string id() const override { return id_; }
-  int chapter() const override { return 4; }
-  std::string measures() const override { return measures_; }
-  std::string default_config() const override { return std::string(embedded_config(id_)); }
+  LocationExperiment(std::string id, std::string env) : CatalogueExperiment(std::move(id)), env_(std::move(env)) {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
@@ -37,7 +32,7 @@ class LocationExperiment final : public Experiment {
     const int folds = blocks.folds, cv_n = blocks.cv_reservoirs;
     const auto geometry = load_geometry(cfg);
     const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
-    const auto rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id_), 1}), steps);
+    const auto rec = record_run(cfg, geometry, data_seed(c, {kRecording}), steps);
     const auto labels = location_labels(geometry->spec());
     const ClassData data =
         make_class_data(sensor_inputs(rec, cfg.boolean("data.turn_input"), robot_from_config(cfg).max_turn_deg),
@@ -54,19 +49,19 @@ class LocationExperiment final : public Experiment {
 
     ExperimentResult res;
     const std::string why = "our " + env_ + " map (layout, location centres) and its data controller (rcnav's " +
-                            ch4::controller_kind(cfg) + ") are re-creations of figures and a controller the thesis " +
+                            controller_kind(cfg) + ") are re-creations of figures and a controller the thesis " +
                             "does not publish";
-    const Stat no = add_cr_rows(res, id_, plain, "leak no", cfg, "noleak", why);
-    const Stat yes = add_cr_rows(res, id_, leak, fmt::format("leak yes(1), alpha = {}", leak_spec.leak), cfg, "leak", why);
+    const Statistic no = add_cr_rows(res, id(), plain, "leak no", cfg, "noleak", why);
+    const Statistic yes = add_cr_rows(res, id(), leak, fmt::format("leak yes(1), alpha = {}", leak_spec.leak), cfg, "leak", why);
     if (cv_n > 0) {
-      auto row = make_row(id_,
+      auto row = make_row(id(),
                           fmt::format("test CR over all {} blocks (cross-validated, leak {}, first {} reservoirs)", folds,
                                       leak_spec.leak, cv_n),
-                          "%", stat_of(cv), cfg, "thesis.test_cr_leak", "thesis.test_std_leak");
+                          "%", make_statistic(cv), cfg, "thesis.test_cr_leak", "thesis.test_std_leak");
       note_if_notable(row, why);
       res.rows.push_back(row);
     }
-    auto single = make_row(id_, fmt::format("single-run test CR (Fig. 4.12, leak {})", leak_spec.leak), "%",
+    auto single = make_row(id(), fmt::format("single-run test CR (Fig. 4.12, leak {})", leak_spec.leak), "%",
                            {leak[0].test_cr, NAN, 1}, cfg, "thesis.single_run_cr");
     note_if_notable(single, why);
     res.rows.push_back(single);
@@ -102,22 +97,19 @@ class LocationExperiment final : public Experiment {
   }
 
  private:
-  std::string id_, env_, measures_;
+  std::string env_;
 };
 
 }  // namespace
 
 std::shared_ptr<const Experiment> make_location_s6() {
-  return std::make_shared<LocationExperiment>("ch4.loc.S6", "S6",
-                                              "location detection, 64 locations in S6, with/without leak (Table 4.7)");
+  return std::make_shared<LocationExperiment>("ch4.loc.S6", "S6");
 }
 std::shared_ptr<const Experiment> make_location_s6mov() {
-  return std::make_shared<LocationExperiment>("ch4.loc.S6mov", "S6mov",
-                                              "location detection in S6 with 11 moving obstacles (Table 4.7)");
+  return std::make_shared<LocationExperiment>("ch4.loc.S6mov", "S6mov");
 }
 std::shared_ptr<const Experiment> make_location_s7() {
-  return std::make_shared<LocationExperiment>("ch4.loc.S7", "S7",
-                                              "location detection, 29 locations in the symmetric S7 (Table 4.7)");
+  return std::make_shared<LocationExperiment>("ch4.loc.S7", "S7");
 }
 
 }  // namespace rcnav::experiments::ch4

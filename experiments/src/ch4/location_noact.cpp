@@ -10,10 +10,10 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/classification_task.hpp"
-#include "ch4/experiments.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/protocol.hpp"
+#include "common/classification_task.hpp"
+#include "rcnav/experiments/registry.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/experiments/configs.hpp"
 #include "rcnav/kernels/random.hpp"
 
@@ -22,22 +22,19 @@ namespace {
 
 constexpr double kSimilarPoints = 5.0;
 
-class NoActuatorAblation final : public Experiment {
+class NoActuatorAblation final : public CatalogueExperiment {
  public:
-  std::string id() const override { return "ch4.loc.noact"; }
-  int chapter() const override { return 4; }
-  std::string measures() const override { return "location detection without actuator inputs"; }
-  std::string default_config() const override { return std::string(embedded_config(id())); }
+  NoActuatorAblation() : CatalogueExperiment("ch4.loc.noact") {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
     const auto spec0 = reservoir_from_config(cfg);
-    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 1, 1000));
+    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 2, 1000));
     const int first_fold = cfg.boolean("protocol.cross_validate") ? 0 : folds - 1;
     const int n = reservoir_count(c);
     const auto geometry = load_geometry(cfg);
     const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
-    const auto rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id()), 1}), steps);
+    const auto rec = record_run(cfg, geometry, data_seed(c, {kRecording}), steps);
     const auto labels = location_labels(geometry->spec());
     const auto classes = class_indices(rec.location(), labels);
     const Relabel relabel = parse_relabel(cfg.string("targets.relabel"));
@@ -58,9 +55,9 @@ class NoActuatorAblation final : public Experiment {
     ExperimentResult res;
     const std::string why = "our map and data controller are re-creations of figures and a controller the thesis "
                             "does not publish";
-    const Stat yes = add_cr_rows(res, id(), a, fmt::format("sensors + actuator, n_i = {}, alpha = {}", with.inputs.cols(), spec0.leak),
+    const Statistic yes = add_cr_rows(res, id(), a, fmt::format("sensors + actuator, n_i = {}, alpha = {}", with.inputs.cols(), spec0.leak),
                                  cfg, "leak", why);
-    const Stat no = add_cr_rows(res, id(), b, fmt::format("sensors only, n_i = {}, alpha = {}", without.inputs.cols(), spec0.leak),
+    const Statistic no = add_cr_rows(res, id(), b, fmt::format("sensors only, n_i = {}, alpha = {}", without.inputs.cols(), spec0.leak),
                                 cfg, "", why);
     res.claims.push_back({fmt::format("removing the actuator input gives similar performance (test CR within {:g} points)",
                                       kSimilarPoints),

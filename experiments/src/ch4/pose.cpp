@@ -10,9 +10,9 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/experiments.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/protocol.hpp"
+#include "rcnav/experiments/registry.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/engine/closed_loop_training.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/metrics.hpp"
@@ -61,24 +61,18 @@ void add_nmse_rows(ExperimentResult& res, const std::string& id, const std::stri
     py.push_back(p.nmse(1));
     ph.push_back(p.nmse(2));
   }
-  auto row = make_row(id, "test NMSE (mean of x, y, heading)" + what, "NMSE", stat_of(mean), cfg, "thesis.test_nmse",
+  auto row = make_row(id, "test NMSE (mean of x, y, heading)" + what, "NMSE", make_statistic(mean), cfg, "thesis.test_nmse",
                       "thesis.test_nmse_std");
   note_if_notable(row, note);
   res.rows.push_back(row);
-  res.rows.push_back(make_row(id, "test NMSE x" + what, "NMSE", stat_of(px), cfg, ""));
-  res.rows.push_back(make_row(id, "test NMSE y" + what, "NMSE", stat_of(py), cfg, ""));
-  res.rows.push_back(make_row(id, "test NMSE heading" + what, "NMSE", stat_of(ph), cfg, ""));
+  res.rows.push_back(make_row(id, "test NMSE x" + what, "NMSE", make_statistic(px), cfg, ""));
+  res.rows.push_back(make_row(id, "test NMSE y" + what, "NMSE", make_statistic(py), cfg, ""));
+  res.rows.push_back(make_row(id, "test NMSE heading" + what, "NMSE", make_statistic(ph), cfg, ""));
 }
 
-class PoseExperiment final : public Experiment {
+class PoseExperiment final : public CatalogueExperiment {
  public:
-  PoseExperiment(std::string id, std::string env) : id_(std::move(id)), env_(std::move(env)) {}
-  std::string id() const override { return id_; }
-  int chapter() const override { return 4; }
-  std::string measures() const override {
-    return "pose (x, y, heading) regression with output feedback in " + env_ + " (NMSE)";
-  }
-  std::string default_config() const override { return std::string(embedded_config(id_)); }
+  PoseExperiment(std::string id, std::string env) : CatalogueExperiment(std::move(id)), env_(std::move(env)) {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
@@ -95,7 +89,7 @@ class PoseExperiment final : public Experiment {
     const int dt = spec0.downsample;
     const auto geometry = load_geometry(cfg);
     const std::int64_t steps = (n_train + n_test) * dt;
-    const auto rec = record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id_), 1}), steps);
+    const auto rec = record_run(cfg, geometry, data_seed(c, {kRecording}), steps);
     const auto& map = geometry->spec();
 
     // Inputs resampled like Matlab's resample; pose targets decimated (a filtered heading
@@ -154,11 +148,11 @@ class PoseExperiment final : public Experiment {
     if (passes > 0)
       why += "; trained by teacher forcing, the closed loop drifts (rows below: the same network with rcnav's "
              "closed-loop training passes)";
-    add_nmse_rows(res, id_, "", thesis_runs, cfg, why);
-    res.rows.push_back(make_row(id_, "teacher-forced test NMSE (diagnostic, not in the thesis)", "NMSE",
-                                stat_of(forced), cfg, ""));
+    add_nmse_rows(res, id(), "", thesis_runs, cfg, why);
+    res.rows.push_back(make_row(id(), "teacher-forced test NMSE (diagnostic, not in the thesis)", "NMSE",
+                                make_statistic(forced), cfg, ""));
     if (passes > 0)
-      add_nmse_rows(res, id_, fmt::format(", closed-loop trained ({} passes, rcnav)", passes), refined_runs, cfg,
+      add_nmse_rows(res, id(), fmt::format(", closed-loop trained ({} passes, rcnav)", passes), refined_runs, cfg,
                     "rcnav's extension of the thesis's training (pose.cpp); the remaining gap is mostly heading");
 
     // Fig. 4.11: desired (light) vs predicted (dark) pose on the test set, reservoir 0; a second
@@ -201,7 +195,7 @@ class PoseExperiment final : public Experiment {
   }
 
  private:
-  std::string id_, env_;
+  std::string env_;
 };
 
 }  // namespace

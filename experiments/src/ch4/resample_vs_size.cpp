@@ -9,9 +9,9 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/classification_task.hpp"
-#include "ch4/experiments.hpp"
+#include "common/protocol.hpp"
+#include "common/classification_task.hpp"
+#include "rcnav/experiments/registry.hpp"
 #include "ch4/event_data.hpp"
 #include "rcnav/experiments/configs.hpp"
 #include "rcnav/experiments/svg_plot.hpp"
@@ -22,16 +22,12 @@ namespace rcnav::experiments::ch4 {
 namespace {
 
 struct GridLabels {
-  std::string id, measures, title, figure, caption;
+  std::string id, title, figure, caption;
 };
 
-class ResampleVsSize final : public Experiment {
+class ResampleVsSize final : public CatalogueExperiment {
  public:
-  explicit ResampleVsSize(GridLabels labels) : l_(std::move(labels)) {}
-  std::string id() const override { return l_.id; }
-  int chapter() const override { return 4; }
-  std::string measures() const override { return l_.measures; }
-  std::string default_config() const override { return std::string(embedded_config(id())); }
+  explicit ResampleVsSize(GridLabels labels) : CatalogueExperiment(labels.id), l_(std::move(labels)) {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
@@ -43,9 +39,9 @@ class ResampleVsSize final : public Experiment {
       if (d < 1) throw InvalidArgument(fmt::format("grid.downsample: {} must be >= 1", d));
     for (auto s : sizes)
       if (s < 1) throw InvalidArgument(fmt::format("grid.size: {} must be >= 1", s));
-    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 1, 1000));
+    const int folds = static_cast<int>(cfg.integer_in("protocol.folds", 2, 1000));
     const int n = reservoir_count(c);
-    const EventData ed = record_event_data(cfg, derive_seed(c.seed, {hash_name(id()), 1}));
+    const EventData ed = record_event_data(cfg, data_seed(c, {kRecording}));
     const ClassData& data = ed.data;
 
     const std::size_t nd = dts.size(), ns = sizes.size();
@@ -71,7 +67,7 @@ class ResampleVsSize final : public Experiment {
       Series s{fmt::format("n_r = {}", sizes[si]), {}, {}, "", false};
       for (std::size_t di = 0; di < nd; ++di) {
         const auto begin = cr.begin() + static_cast<long>((si * nd + di) * static_cast<std::size_t>(n));
-        const Stat st = stat_of(std::vector<double>(begin, begin + n));
+        const Statistic st = make_statistic(std::vector<double>(begin, begin + n));
         mean[si][di] = st.mean;
         res.rows.push_back(make_row(id(), fmt::format("test CR, d_t = {}, n_r = {}", dts[di], sizes[si]), "%", st,
                                     cfg, ""));
@@ -114,7 +110,7 @@ class ResampleVsSize final : public Experiment {
                                         best_dt(small), sizes[small])});
     if (cfg.has("thesis.best_downsample"))
       res.rows.push_back(make_row(id(), fmt::format("best d_t (n_r = {})", sizes[large]), "steps",
-                                  stat_of({static_cast<double>(dts[best])}), cfg, "thesis.best_downsample"));
+                                  make_statistic({static_cast<double>(dts[best])}), cfg, "thesis.best_downsample"));
     res.details = {{"grid", grid}, {"best_downsample_largest_reservoir", dts[best]}, {"steps", ed.steps}};
     return res;
   }
@@ -127,15 +123,13 @@ class ResampleVsSize final : public Experiment {
 
 std::shared_ptr<const Experiment> make_resample_vs_size() {
   return std::make_shared<ResampleVsSize>(
-      GridLabels{"ch4.resample-vs-size", "d_t vs reservoir size grid on the SINAR event task (Fig. 4.5 on S3)",
-                 "Fig. 4.5 on the SINAR event task (S3): test CR vs downsampling", "fig4_5_resample_vs_size.svg",
+      GridLabels{"ch4.resample-vs-size", "Fig. 4.5 on the SINAR event task (S3): test CR vs downsampling", "fig4_5_resample_vs_size.svg",
                  "Fig. 4.5 on S3: mean test CR vs d_t per n_r (SINAR events)"});
 }
 
 std::shared_ptr<const Experiment> make_event_epuck_dtsweep() {
   return std::make_shared<ResampleVsSize>(
-      GridLabels{"ch4.event.epuck.dtsweep", "test CR vs downsampling d_t and n_r (Fig. 4.5)",
-                 "Fig. 4.5: test CR vs downsampling (e-puck, E1)", "fig4_5_dtsweep_epuck.svg",
+      GridLabels{"ch4.event.epuck.dtsweep", "Fig. 4.5: test CR vs downsampling (e-puck, E1)", "fig4_5_dtsweep_epuck.svg",
                  "Fig. 4.5: mean test CR vs d_t per n_r (e-puck events in E1)"});
 }
 

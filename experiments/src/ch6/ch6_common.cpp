@@ -7,9 +7,9 @@
 
 #include <fmt/format.h>
 
-#include "ch4/explorer.hpp"
-#include "ch4/figures.hpp"
-#include "ch4/sinar_data.hpp"
+#include "rcnav/sims/sinar/explorer.hpp"
+#include "common/figures.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/sims/events.hpp"
@@ -19,14 +19,14 @@ namespace rcnav::experiments::ch6 {
 
 sims::Recording record_sinar(const Config& config, const std::shared_ptr<const sims::WorldGeometry>& geometry,
                              std::uint64_t seed, std::int64_t steps, bool colour) {
-  if (!colour) return ch4::record_run(config, geometry, seed, steps);
+  if (!colour) return record_run(config, geometry, seed, steps);
   if (steps < 1) throw InvalidArgument(fmt::format("data.steps: {} must be >= 1", steps));
-  auto robot_options = ch4::robot_from_config(config);
+  auto robot_options = robot_from_config(config);
   robot_options.colour_sensors = true;
   if (config.has("robot.colour_noise"))
     robot_options.noise.colour_std = config.number_in("robot.colour_noise", 0.0, 10.0);
   robot_options.validate();
-  return ch4::record_run_with(robot_options, config, geometry, seed, steps);
+  return record_run_with(robot_options, config, geometry, seed, steps);
 }
 
 MatrixXd colour_codes(const sims::Recording& rec) {
@@ -40,7 +40,7 @@ MatrixXd colour_codes(const sims::Recording& rec) {
 }
 
 sims::RaySensorArray sensor_fan(const Config& config) {
-  const auto o = ch4::robot_from_config(config);
+  const auto o = robot_from_config(config);
   return sims::RaySensorArray::fan(o.sensors, o.radius, o.range);
 }
 
@@ -113,7 +113,7 @@ double mean_wall_distance(const MapPoints& points, const sims::MapSpec& spec) {
 
 SvgPlot map_plot(const std::string& title, const sims::MapSpec& spec, const MatrixXd& poses, const MapPoints& points) {
   SvgPlot plot(title, "x (d.u.)", "y (d.u.)");
-  auto walls = ch4::wall_segments(spec);
+  auto walls = wall_segments(spec);
   for (auto& w : walls) w.color = "#c6dbef", w.width = 1.0;
   plot.add_segments(std::move(walls)).equal_aspect();
   Series robot{"robot positions", {}, {}, "#999999", true};

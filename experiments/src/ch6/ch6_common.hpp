@@ -17,7 +17,7 @@
 
 namespace rcnav::experiments::ch6 {
 
-// As ch4::record_run (same config keys, seeds and explorer), with the colour sensors on when
+// As record_run (same config keys, seeds and explorer), with the colour sensors on when
 // `colour` (chapter 4's robot reads distances only). Colour noise = robot.colour_noise when
 // the config has it, else robot.distance_noise.
 sims::Recording record_sinar(const Config& config, const std::shared_ptr<const sims::WorldGeometry>& geometry,
@@ -29,7 +29,7 @@ MatrixXd colour_codes(const sims::Recording& rec);
 // The robot's sensor fan from the config's [robot] table (sensor angles, mount points, range).
 sims::RaySensorArray sensor_fan(const Config& config);
 
-// Normalised pose rows (x / width, y / height, heading as ch4::pose_targets with the wrap at
+// Normalised pose rows (x / width, y / height, heading as pose_targets with the wrap at
 // cut_deg) back to world poses (x, y, heading in radians).
 MatrixXd world_poses(const MatrixXd& normalised, double width, double height, double cut_deg);
 

@@ -9,10 +9,10 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/protocol.hpp"
+#include "common/sinar_recording.hpp"
 #include "ch6/ch6_common.hpp"
-#include "ch6/experiments.hpp"
+#include "rcnav/experiments/registry.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/grc.hpp"
 #include "rcnav/engine/metrics.hpp"
@@ -24,9 +24,6 @@
 
 namespace rcnav::experiments::ch6 {
 namespace {
-
-using ch4::Stat;
-using ch4::stat_of;
 
 // k distinct sensors out of n, uniformly (partial Fisher-Yates).
 std::vector<int> choose(int n, int k, Rng& rng) {
@@ -40,27 +37,22 @@ std::vector<int> choose(int n, int k, Rng& rng) {
   return all;
 }
 
-class FaultTolerance final : public Experiment {
+class FaultTolerance final : public CatalogueExperiment {
  public:
-  std::string id() const override { return "ch6.faulttol.S5"; }
-  int chapter() const override { return 6; }
-  std::string measures() const override {
-    return "pose NMSE in S5 with k broken sensors: plain RC (zeros) vs GRC (self-predicted sensors)";
-  }
-  std::string default_config() const override { return std::string(embedded_config(id())); }
+  FaultTolerance() : CatalogueExperiment("ch6.faulttol.S5") {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
-    auto spec0 = ch4::reservoir_from_config(cfg);
+    auto spec0 = reservoir_from_config(cfg);
     if (!spec0.feedback) throw InvalidArgument("reservoir.feedback: pose estimation needs output feedback (true)");
     const Split split = read_split(cfg, spec0.warmup);
     const int runs = static_cast<int>(cfg.integer_in("faults.runs", 1, 100000));
     const bool readout_nodes = cfg.boolean("grc.readout_nodes");
     const double claim_ratio = cfg.number_in("claims.max_ratio", 0.0, 1.0);
     const auto claim_from = cfg.integer_in("claims.from_k", 0, 1000);
-    const int n_res = ch4::reservoir_count(c);
+    const int n_res = reservoir_count(c);
     const int dt = spec0.downsample;
-    const auto geometry = ch4::load_geometry(cfg);
+    const auto geometry = load_geometry(cfg);
     const auto& map = geometry->spec();
     const int n_s = static_cast<int>(cfg.integer_in("robot.sensors", 1, 360));
     std::vector<int> ks;
@@ -72,9 +64,9 @@ class FaultTolerance final : public Experiment {
 
     // Data as ch4.pose.S5: sensors resampled (Matlab resample), pose decimated.
     const Index total = split.total();
-    const auto rec = ch4::record_run(cfg, geometry, derive_seed(c.seed, {hash_name(id()), 1}), total * dt);
-    const MatrixXd u = engine::downsample(spec0, ch4::sensor_inputs(rec, false, 1.0)).topRows(total);
-    const MatrixXd y = kernels::decimate(ch4::pose_targets(rec, map.width, map.height,
+    const auto rec = record_run(cfg, geometry, data_seed(c, {kRecording}), total * dt);
+    const MatrixXd u = engine::downsample(spec0, sensor_inputs(rec, false, 1.0)).topRows(total);
+    const MatrixXd y = kernels::decimate(pose_targets(rec, map.width, map.height,
                                                            cfg.number("targets.heading_cut_deg")), dt)
                            .topRows(total);
     // GRC teacher: sensor node i after step t carries u row t+1 (so u_t enters at step t, as
@@ -91,10 +83,10 @@ class FaultTolerance final : public Experiment {
     std::vector<std::vector<std::vector<double>>> e_rc(static_cast<std::size_t>(n_res)), e_grc(e_rc.size());
     std::vector<double> e_rc_clean(static_cast<std::size_t>(n_res)), e_grc_clean(e_rc_clean.size());
     MatrixXd example_rc, example_grc;  // reservoir 0, largest k, run 0
-    ch4::for_each_reservoir(n_res, c.progress, [&](int r) {
+    for_each_reservoir(n_res, c.progress, [&](int r) {
       auto spec = spec0;
       spec.downsample = 1;  // every sequence below is already at the reservoir rate
-      spec.seed = ch4::reservoir_seed(c.seed, r);
+      spec.seed = reservoir_seed(c.seed, r);
       engine::Esn rc = engine::make_generative(spec, n_s, 3);
       engine::train_generative(rc, u.topRows(t0), y.topRows(t0));
       auto gspec = spec;
@@ -119,7 +111,7 @@ class FaultTolerance final : public Experiment {
         engine::NodeMask mask = engine::NodeMask::Constant(n_s + 3, runs, true);
         mask.bottomRows(3).setConstant(false);  // the pose is always estimated
         for (int j = 0; j < runs; ++j) {
-          Rng rng(derive_seed(c.seed, {hash_name(id()), 2, static_cast<std::uint64_t>(r),
+          Rng rng(data_seed(c, {kFaultDraws, static_cast<std::uint64_t>(r),
                                        static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(j)}));
           for (int i : choose(n_s, k, rng)) {
             u_broken[static_cast<std::size_t>(j)].col(i).setZero();
@@ -156,12 +148,12 @@ class FaultTolerance final : public Experiment {
         a.insert(a.end(), ra.begin(), ra.end());
         b.insert(b.end(), rb.begin(), rb.end());
       }
-      const Stat sa = stat_of(a), sb = stat_of(b);
+      const Statistic sa = make_statistic(a), sb = make_statistic(b);
       mean_rc.push_back(sa.mean);
       mean_grc.push_back(sb.mean);
       kx.push_back(ks[ki]);
-      res.rows.push_back(ch4::make_row(id(), fmt::format("plain RC test NMSE, {} broken", ks[ki]), "NMSE", sa, cfg, ""));
-      res.rows.push_back(ch4::make_row(id(), fmt::format("GRC test NMSE, {} broken", ks[ki]), "NMSE", sb, cfg, ""));
+      res.rows.push_back(make_row(id(), fmt::format("plain RC test NMSE, {} broken", ks[ki]), "NMSE", sa, cfg, ""));
+      res.rows.push_back(make_row(id(), fmt::format("GRC test NMSE, {} broken", ks[ki]), "NMSE", sb, cfg, ""));
     }
     // "GRC's error stays well below plain RC's as k grows": at every k >= from_k, GRC's mean
     // NMSE is at most max_ratio times RC's.

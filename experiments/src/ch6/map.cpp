@@ -8,10 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/protocol.hpp"
+#include "common/sinar_recording.hpp"
 #include "ch6/ch6_common.hpp"
-#include "ch6/experiments.hpp"
+#include "rcnav/experiments/registry.hpp"
 #include "ch6/map_model.hpp"
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/experiments/configs.hpp"
@@ -21,39 +21,29 @@
 namespace rcnav::experiments::ch6 {
 namespace {
 
-using ch4::Stat;
-using ch4::stat_of;
-
 struct Variant {
   std::string name;   // "" (plain), "without colour", "with colour"
   bool colour_nodes;  // colour sensors are generative nodes too
 };
 
-class MapExperiment final : public Experiment {
+class MapExperiment final : public CatalogueExperiment {
  public:
   MapExperiment(std::string id, std::string env, std::string fig, bool colour)
-      : id_(std::move(id)), env_(std::move(env)), fig_(std::move(fig)), colour_(colour) {}
-  std::string id() const override { return id_; }
-  int chapter() const override { return 6; }
-  std::string measures() const override {
-    return colour_ ? "map generation in S4-div with and without self-predicted colour sensors (wall error, d.u.)"
-                   : "map generation from the pose (inverse model) in " + env_ + " (wall error, d.u.)";
-  }
-  std::string default_config() const override { return std::string(embedded_config(id_)); }
+      : CatalogueExperiment(std::move(id)), env_(std::move(env)), fig_(std::move(fig)), colour_(colour) {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
-    const auto spec0 = ch4::reservoir_from_config(cfg);
+    const auto spec0 = reservoir_from_config(cfg);
     if (!spec0.feedback) throw InvalidArgument("reservoir.feedback: the sensor nodes are fed back (true)");
     if (spec0.downsample_mode != engine::DownsampleMode::Decimate)
       throw InvalidArgument("reservoir.downsample_mode: chapter 6 maps use decimation (\"decimate\")");
     const Split split = read_split(cfg, spec0.warmup);
     const double max_reading = cfg.number_in("map.max_reading", 0.0, 1.0);
-    const int n = ch4::reservoir_count(c);
-    const auto geometry = ch4::load_geometry(cfg);
+    const int n = reservoir_count(c);
+    const auto geometry = load_geometry(cfg);
     const auto& map = geometry->spec();
     const auto fan = sensor_fan(cfg);
-    const MapData d = map_data(cfg, map, derive_seed(c.seed, {hash_name(id_), 1}), spec0, split.total(),
+    const MapData d = map_data(cfg, map, data_seed(c, {kRecording}), spec0, split.total(),
                                colour_);
     const MatrixXd test_world = d.world.bottomRows(split.test);
     const MatrixXd test_distance = d.distance.bottomRows(split.test);
@@ -71,9 +61,9 @@ class MapExperiment final : public Experiment {
     std::vector<std::vector<double>> err(nv, std::vector<double>(n)), ratio(nv, std::vector<double>(n)),
         sens(nv, std::vector<double>(n)), sens_clean(nv, std::vector<double>(n));
     std::vector<MapPoints> example(nv);
-    ch4::for_each_reservoir(n, c.progress, [&](int r) {
+    for_each_reservoir(n, c.progress, [&](int r) {
       auto spec = spec0;
-      spec.seed = ch4::reservoir_seed(c.seed, r);
+      spec.seed = reservoir_seed(c.seed, r);
       for (std::size_t v = 0; v < nv; ++v) {
         MatrixXd nodes = d.distance;
         if (variants[v].colour_nodes) {
@@ -93,40 +83,40 @@ class MapExperiment final : public Experiment {
     });
 
     ExperimentResult res;
-    ResultRow real_row = ch4::make_row(id_, "real noisy map: mean distance of its points to the true walls", "d.u.",
-                                       Stat{real_error, NAN, 1}, cfg, "");
-    std::vector<Stat> gen_stats;
+    ResultRow real_row = make_row(id(), "real noisy map: mean distance of its points to the true walls", "d.u.",
+                                       Statistic{real_error, NAN, 1}, cfg, "");
+    std::vector<Statistic> gen_stats;
     for (std::size_t v = 0; v < nv; ++v) {
       const std::string tag = variants[v].name.empty() ? "" : " (" + variants[v].name + ")";
-      gen_stats.push_back(stat_of(err[v]));
-      res.rows.push_back(ch4::make_row(id_, "generated map" + tag + ": mean distance of its points to the true walls",
+      gen_stats.push_back(make_statistic(err[v]));
+      res.rows.push_back(make_row(id(), "generated map" + tag + ": mean distance of its points to the true walls",
                                        "d.u.", gen_stats.back(), cfg, ""));
-      res.rows.push_back(ch4::make_row(id_, "generated map" + tag + ": points / real map points", "ratio",
-                                       stat_of(ratio[v]), cfg, ""));
-      res.rows.push_back(ch4::make_row(id_, "generated distance readings" + tag + ": test NMSE vs recorded", "NMSE",
-                                       stat_of(sens[v]), cfg, ""));
-      res.rows.push_back(ch4::make_row(id_, "generated distance readings" + tag + ": test NMSE vs noise-free wall readings",
-                                       "NMSE", stat_of(sens_clean[v]), cfg, ""));
+      res.rows.push_back(make_row(id(), "generated map" + tag + ": points / real map points", "ratio",
+                                       make_statistic(ratio[v]), cfg, ""));
+      res.rows.push_back(make_row(id(), "generated distance readings" + tag + ": test NMSE vs recorded", "NMSE",
+                                       make_statistic(sens[v]), cfg, ""));
+      res.rows.push_back(make_row(id(), "generated distance readings" + tag + ": test NMSE vs noise-free wall readings",
+                                       "NMSE", make_statistic(sens_clean[v]), cfg, ""));
     }
     res.rows.insert(res.rows.begin(), real_row);
     res.rows.insert(res.rows.begin() + 1,
-                    ch4::make_row(id_, "real noisy readings: test NMSE vs noise-free wall readings", "NMSE",
-                                  Stat{engine::nmse(test_distance, clean).mean(), NAN, 1}, cfg, ""));
+                    make_row(id(), "real noisy readings: test NMSE vs noise-free wall readings", "NMSE",
+                                  Statistic{engine::nmse(test_distance, clean).mean(), NAN, 1}, cfg, ""));
 
     if (colour_) {
       const double a = gen_stats[0].mean, b = gen_stats[1].mean;
       res.claims.push_back({"predicting colour improves the S4 map (lower wall error with colour nodes)", b < a,
                             fmt::format("wall error {} d.u. without colour, {} d.u. with colour (real noisy map {})",
-                                        ch4::fixed(a, 2), ch4::fixed(b, 2), ch4::fixed(real_error, 2))});
+                                        fixed(a, 2), fixed(b, 2), fixed(real_error, 2))});
     } else {
-      const Stat g = gen_stats[0];
-      const Stat q = stat_of(ratio[0]);
+      const Statistic g = gen_stats[0];
+      const Statistic q = make_statistic(ratio[0]);
       res.claims.push_back(
           {"the generated " + env_ + " map is very similar to the real map (wall error at most the real noisy map's, "
                                      "at least half as many points)",
            g.mean <= real_error && q.mean >= 0.5,
-           fmt::format("wall error {} d.u. generated vs {} d.u. real; points ratio {}", ch4::fixed(g.mean, 2),
-                       ch4::fixed(real_error, 2), ch4::fixed(q.mean, 2))});
+           fmt::format("wall error {} d.u. generated vs {} d.u. real; points ratio {}", fixed(g.mean, 2),
+                       fixed(real_error, 2), fixed(q.mean, 2))});
     }
 
     // Figures: the real noisy map and the generated map(s), reservoir 0, same test poses.
@@ -151,7 +141,7 @@ class MapExperiment final : public Experiment {
   }
 
  private:
-  std::string id_, env_, fig_;
+  std::string env_, fig_;
   bool colour_;
 };
 

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "ch4/sinar_data.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/grc.hpp"
 #include "rcnav/kernels/error.hpp"
@@ -17,8 +17,8 @@ MapData map_data(const Config& config, const sims::MapSpec& map, std::uint64_t s
   const auto rec = record_sinar(config, geometry, seed, rows * dt, colour);
   const double cut = config.number("targets.heading_cut_deg");
   MapData d;
-  d.pose = kernels::decimate(ch4::pose_targets(rec, map.width, map.height, cut), dt).topRows(rows);
-  d.distance = engine::downsample(spec, ch4::sensor_inputs(rec, false, 1.0)).topRows(rows);
+  d.pose = kernels::decimate(pose_targets(rec, map.width, map.height, cut), dt).topRows(rows);
+  d.distance = engine::downsample(spec, sensor_inputs(rec, false, 1.0)).topRows(rows);
   if (colour) d.colour = engine::downsample(spec, colour_codes(rec)).topRows(rows);
   d.world = world_poses(d.pose, map.width, map.height, cut);
   return d;

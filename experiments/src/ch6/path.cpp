@@ -11,11 +11,11 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/figures.hpp"
-#include "ch4/sinar_data.hpp"
+#include "common/protocol.hpp"
+#include "common/figures.hpp"
+#include "common/sinar_recording.hpp"
 #include "ch6/ch6_common.hpp"
-#include "ch6/experiments.hpp"
+#include "rcnav/experiments/registry.hpp"
 #include "ch6/map_model.hpp"
 #include "rcnav/engine/grc.hpp"
 #include "rcnav/experiments/configs.hpp"
@@ -25,30 +25,22 @@
 namespace rcnav::experiments::ch6 {
 namespace {
 
-using ch4::Stat;
-using ch4::stat_of;
-
-class PathExperiment final : public Experiment {
+class PathExperiment final : public CatalogueExperiment {
  public:
-  std::string id() const override { return "ch6.path.S4"; }
-  int chapter() const override { return 6; }
-  std::string measures() const override {
-    return "full free run of a 20-node GRC from a situated state in S4: dreamed path and map";
-  }
-  std::string default_config() const override { return std::string(embedded_config(id())); }
+  PathExperiment() : CatalogueExperiment("ch6.path.S4") {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
-    auto spec0 = ch4::reservoir_from_config(cfg);
+    auto spec0 = reservoir_from_config(cfg);
     if (!spec0.feedback) throw InvalidArgument("reservoir.feedback: the generative nodes are fed back (true)");
     const Split split = read_split(cfg, spec0.warmup);
     const double max_reading = cfg.number_in("map.max_reading", 0.0, 1.0);
-    const int n = ch4::reservoir_count(c);
-    const auto geometry = ch4::load_geometry(cfg);
+    const int n = reservoir_count(c);
+    const auto geometry = load_geometry(cfg);
     const auto& map = geometry->spec();
     const auto fan = sensor_fan(cfg);
     const double cut = cfg.number("targets.heading_cut_deg");
-    const MapData d = map_data(cfg, map, derive_seed(c.seed, {hash_name(id()), 1}), spec0, split.total(),
+    const MapData d = map_data(cfg, map, data_seed(c, {kRecording}), spec0, split.total(),
                                false);
     const Index n_s = d.distance.cols();
     MatrixXd S(split.total(), n_s + 3);  // node signals: sensors, then pose
@@ -64,10 +56,10 @@ class PathExperiment final : public Experiment {
       true_length += std::hypot(true_world(t, 0) - true_world(t - 1, 0), true_world(t, 1) - true_world(t - 1, 1));
     MatrixXd example_world;
     MapPoints example_map;
-    ch4::for_each_reservoir(n, c.progress, [&](int r) {
+    for_each_reservoir(n, c.progress, [&](int r) {
       auto spec = spec0;
       spec.downsample = 1;  // decimated already
-      spec.seed = ch4::reservoir_seed(c.seed, r);
+      spec.seed = reservoir_seed(c.seed, r);
       engine::Esn grc = engine::make_generative(spec, 0, S.cols());
       // Teacher row t = S row t: each node predicts its next value from the values fed back.
       engine::train_generative(grc, MatrixXd(), MatrixXd(S.topRows(split.train)));
@@ -103,20 +95,20 @@ class PathExperiment final : public Experiment {
     });
 
     ExperimentResult res;
-    res.rows.push_back(ch4::make_row(id(), "dreamed path: mean distance to the true path at the same step", "d.u.",
-                                     stat_of(aligned), cfg, ""));
-    res.rows.push_back(ch4::make_row(id(), "dreamed path: mean distance to the nearest visited training position",
-                                     "d.u.", stat_of(nearest), cfg, ""));
-    res.rows.push_back(ch4::make_row(id(), "dreamed positions inside the map bounds", "%", stat_of(inside), cfg, ""));
-    res.rows.push_back(ch4::make_row(id(), "dreamed path length / the true path's over the same steps", "ratio",
-                                     stat_of(travel), cfg, ""));
-    res.rows.push_back(ch4::make_row(id(), "dreamed map: mean distance of its points to the true walls", "d.u.",
-                                     stat_of(map_err), cfg, ""));
-    res.rows.push_back(ch4::make_row(id(), "dreamed map: wall points per step", "points", stat_of(points), cfg, ""));
+    res.rows.push_back(make_row(id(), "dreamed path: mean distance to the true path at the same step", "d.u.",
+                                     make_statistic(aligned), cfg, ""));
+    res.rows.push_back(make_row(id(), "dreamed path: mean distance to the nearest visited training position",
+                                     "d.u.", make_statistic(nearest), cfg, ""));
+    res.rows.push_back(make_row(id(), "dreamed positions inside the map bounds", "%", make_statistic(inside), cfg, ""));
+    res.rows.push_back(make_row(id(), "dreamed path length / the true path's over the same steps", "ratio",
+                                     make_statistic(travel), cfg, ""));
+    res.rows.push_back(make_row(id(), "dreamed map: mean distance of its points to the true walls", "d.u.",
+                                     make_statistic(map_err), cfg, ""));
+    res.rows.push_back(make_row(id(), "dreamed map: wall points per step", "points", make_statistic(points), cfg, ""));
 
     // Fig. 6.10 (a) the dreamed path, (b) the dreamed map with the dreamed path in grey.
     SvgPlot path("Fig. 6.10(a): path predicted in free run (S4, reservoir 0)", "x (d.u.)", "y (d.u.)");
-    auto walls = ch4::wall_segments(map);
+    auto walls = wall_segments(map);
     path.add_segments(walls).equal_aspect();
     Series p{"dreamed path", {}, {}, "#08519c", false};
     for (Index t = 0; t < example_world.rows(); ++t) p.x.push_back(example_world(t, 0)), p.y.push_back(example_world(t, 1));

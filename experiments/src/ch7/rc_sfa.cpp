@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "rcnav/engine/cross_validation.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/kernels/error.hpp"
@@ -21,19 +22,6 @@ double median(VectorXd v) {
 }
 
 }  // namespace
-
-std::vector<TestBlock> cross_validation_blocks(Index samples, double train_fraction, int folds) {
-  if (folds < 2) throw InvalidArgument("cross_validation_blocks: folds = " + std::to_string(folds) + " must be >= 2");
-  const auto n_train = static_cast<Index>(train_fraction * static_cast<double>(samples));
-  if (n_train < folds - 1 || n_train >= samples)
-    throw InvalidArgument("cross_validation_blocks: " + std::to_string(samples) + " samples cannot make " +
-                          std::to_string(folds) + " blocks");
-  std::vector<TestBlock> blocks;
-  for (int k = 0; k + 1 < folds; ++k)
-    blocks.push_back({n_train * k / (folds - 1), n_train * (k + 1) / (folds - 1)});
-  blocks.push_back({n_train, samples});
-  return blocks;
-}
 
 RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const MatrixXd& positions,
                         std::uint64_t seed, TestFold fold) {
@@ -55,9 +43,9 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
 
   const Index ns = ux.rows();
   const Index warm = spec.warmup;
-  TestBlock block{static_cast<Index>(s.train_fraction * static_cast<double>(ns)), ns};
+  engine::Block block{static_cast<Index>(s.train_fraction * static_cast<double>(ns)), ns};
   if (fold.folds != 0) {
-    const auto blocks = cross_validation_blocks(ns, s.train_fraction, fold.folds);
+    const auto blocks = engine::holdout_tail_blocks(ns, s.train_fraction, fold.folds);
     if (fold.index < 0 || fold.index >= fold.folds)
       throw InvalidArgument("run_rc_sfa: fold " + std::to_string(fold.index) + " of " + std::to_string(fold.folds));
     block = blocks[static_cast<std::size_t>(fold.index)];

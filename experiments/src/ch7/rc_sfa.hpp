@@ -22,17 +22,7 @@ struct RcSfaSettings {
   double train_fraction = 5.0 / 6.0;   // of the downsampled samples (Sec. 7.4.1)
 };
 
-// Downsampled samples [begin, end) of a test block.
-struct TestBlock {
-  Index begin = 0, end = 0;
-};
-
-// Blocks for cross-validation over one recording of `samples` downsampled samples: `folds`
-// blocks of which the last is the default test block [floor(train_fraction * samples), samples)
-// and the first folds - 1 split the samples before it evenly. folds >= 2.
-std::vector<TestBlock> cross_validation_blocks(Index samples, double train_fraction, int folds);
-
-// Which block of the recording is the test set: fold `index` of cross_validation_blocks(samples,
+// Which block of the recording is the test set: fold `index` of engine::holdout_tail_blocks(samples,
 // train_fraction, folds). SFA, ICA and the decoder train on all other samples after the warm-up
 // (two segments when the block is inside the series: no SFA difference is taken across the
 // gap). The default (folds = 0) is the thesis's split, the same as the last fold: the last

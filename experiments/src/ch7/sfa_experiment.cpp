@@ -11,10 +11,10 @@
 
 #include <fmt/format.h>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/figures.hpp"
-#include "ch4/sinar_data.hpp"
-#include "ch7/experiments.hpp"
+#include "common/protocol.hpp"
+#include "common/figures.hpp"
+#include "common/sinar_recording.hpp"
+#include "rcnav/experiments/registry.hpp"
 #include "ch7/rc_sfa.hpp"
 #include "rcnav/experiments/configs.hpp"
 #include "rcnav/experiments/svg_plot.hpp"
@@ -24,12 +24,9 @@
 namespace rcnav::experiments::ch7 {
 namespace {
 
-using ch4::Stat;
-using ch4::stat_of;
-
 RcSfaSettings settings_from_config(const Config& cfg, const sims::MapSpec& map) {
   RcSfaSettings s;
-  s.reservoir = ch4::reservoir_from_config(cfg);
+  s.reservoir = reservoir_from_config(cfg);
   s.sfa.out_dim = cfg.integer_in("sfa.units", 1, 100000);
   s.sfa.relative_cutoff = cfg.number_in("sfa.relative_cutoff", 0.0, 0.999);
   s.sfa.validate();
@@ -63,9 +60,9 @@ struct Data {
 
 Data record(const Config& cfg, const std::shared_ptr<const sims::WorldGeometry>& geometry, std::uint64_t seed,
             std::int64_t steps) {
-  Data d{ch4::record_run(cfg, geometry, seed, steps), {}, {}};
+  Data d{record_run(cfg, geometry, seed, steps), {}, {}};
   // Distance sensors only (Sec. 7.3.1: no actuators, no odometry).
-  d.inputs = ch4::sensor_inputs(d.rec, false, ch4::robot_from_config(cfg).max_turn_deg);
+  d.inputs = sensor_inputs(d.rec, false, robot_from_config(cfg).max_turn_deg);
   d.positions.resize(static_cast<Index>(d.rec.size()), 2);
   for (std::size_t t = 0; t < d.rec.size(); ++t) {
     const auto p = d.rec.pose_at(t);
@@ -78,8 +75,8 @@ Data record(const Config& cfg, const std::shared_ptr<const sims::WorldGeometry>&
 std::vector<RcSfaOutcome> run_reservoirs(const RcSfaSettings& s, const Data& d, const RunContext& c, int n,
                                          std::uint64_t purpose) {
   std::vector<RcSfaOutcome> out(static_cast<std::size_t>(n));
-  ch4::for_each_reservoir(n, c.progress, [&](int r) {
-    out[static_cast<std::size_t>(r)] = run_rc_sfa(s, d.inputs, d.positions, ch4::reservoir_seed(c.seed, r, purpose));
+  for_each_reservoir(n, c.progress, [&](int r) {
+    out[static_cast<std::size_t>(r)] = run_rc_sfa(s, d.inputs, d.positions, reservoir_seed(c.seed, r, purpose));
   });
   return out;
 }
@@ -106,9 +103,9 @@ CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, con
     rows[at(r, folds - 1)] = static_cast<double>(held[static_cast<std::size_t>(r)].decoded.rows());
   }
   const int per = folds - 1;
-  ch4::for_each_reservoir(cv_n * per, c.progress, [&](int task) {
+  for_each_reservoir(cv_n * per, c.progress, [&](int task) {
     const int r = task / per, k = task % per;
-    const auto o = run_rc_sfa(s, d.inputs, d.positions, ch4::reservoir_seed(c.seed, r, 0), TestFold{k, folds});
+    const auto o = run_rc_sfa(s, d.inputs, d.positions, reservoir_seed(c.seed, r, 0), TestFold{k, folds});
     err[at(r, k)] = o.ica_error;
     rows[at(r, k)] = static_cast<double>(o.decoded.rows());
     if (r == 0) cv.block_unvisited[static_cast<std::size_t>(k)] = o.test_unvisited;
@@ -127,10 +124,10 @@ CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, con
 }
 
 template <class F>
-Stat stat_over(const std::vector<RcSfaOutcome>& o, F f) {
+Statistic stat_over(const std::vector<RcSfaOutcome>& o, F f) {
   std::vector<double> v;
   for (const auto& x : o) v.push_back(f(x));
-  return stat_of(v);
+  return make_statistic(v);
 }
 
 // --- figures (reservoir 0) ---
@@ -170,7 +167,7 @@ void field_figure(const std::string& title, const MatrixXd& activations, Index u
   SvgPlot plot(title, "x", "y");
   plot.heatmap(field_map(activations, unit, positions, g, nx, ny), static_cast<int>(nx), static_cast<int>(ny),
                g.x_min, g.x_max, g.y_min, g.y_max);
-  plot.add_segments(ch4::wall_segments(map)).equal_aspect();
+  plot.add_segments(wall_segments(map)).equal_aspect();
   plot.save(path);
 }
 
@@ -259,7 +256,7 @@ void trajectory_figures(const std::string& fig, const RcSfaOutcome& o, const Mat
     err.x.push_back(step), err.y.push_back((truth.row(t) - o.decoded.row(t)).norm());
   }
   SvgPlot m(fig + "(a): true (black) and decoded (cyan) positions, test data", "x", "y");
-  m.add_segments(ch4::wall_segments(map)).equal_aspect();
+  m.add_segments(wall_segments(map)).equal_aspect();
   m.add(std::move(t_path)).add(std::move(d_path));
   m.save(map_path);
   SvgPlot p(fig + "(b): x(t), y(t) true and decoded, and the Euclidean error", "time step", "d.u.");
@@ -267,58 +264,54 @@ void trajectory_figures(const std::string& fig, const RcSfaOutcome& o, const Mat
   p.save(time_path, 900, 420);
 }
 
-class RcSfaExperiment final : public Experiment {
+class RcSfaExperiment final : public CatalogueExperiment {
  public:
-  RcSfaExperiment(std::string id, std::string env, std::string fig, std::string measures)
-      : id_(std::move(id)), env_(std::move(env)), fig_(std::move(fig)), measures_(std::move(measures)) {}
-  std::string id() const override { return id_; }
-  int chapter() const override { return 7; }
-  std::string measures() const override { return measures_; }
-  std::string default_config() const override { return std::string(embedded_config(id_)); }
+  RcSfaExperiment(std::string id, std::string env, std::string fig)
+      : CatalogueExperiment(std::move(id)), env_(std::move(env)), fig_(std::move(fig)) {}
 
   ExperimentResult run(const RunContext& c) const override {
     const Config& cfg = c.config;
-    const auto geometry = ch4::load_geometry(cfg);
+    const auto geometry = load_geometry(cfg);
     const auto& map = geometry->spec();
     const RcSfaSettings s = settings_from_config(cfg, map);
-    const int n = ch4::reservoir_count(c);
+    const int n = reservoir_count(c);
     const auto steps = cfg.integer_in("data.steps", 1, 100'000'000);
-    const Data d = record(cfg, geometry, derive_seed(c.seed, {hash_name(id_), 1}), steps);
+    const Data d = record(cfg, geometry, data_seed(c, {kRecording}), steps);
     const auto o = run_reservoirs(s, d, c, n, 0);
 
     ExperimentResult res;
-    const std::string why = "rcnav's S6 map, locations and data controller (" + ch4::controller_kind(cfg) +
+    const std::string why = "rcnav's S6 map, locations and data controller (" + controller_kind(cfg) +
                             ") are re-creations of figures and a controller the thesis does not publish; the " +
                             "decoder's grid and activation-to-probability rule are rcnav's";
-    auto row = ch4::make_row(id_, "test position error (ICA units, Bayesian decoding)", "d.u.",
+    auto row = make_row(id(), "test position error (ICA units, Bayesian decoding)", "d.u.",
                              stat_over(o, [](const auto& x) { return x.ica_error; }), cfg, "thesis.test_error");
-    ch4::note_if_notable(row, why);
+    note_if_notable(row, why);
     res.rows.push_back(row);
     CrossValidated cv;
     if (const int cv_n = static_cast<int>(std::min<std::int64_t>(cfg.integer_in("protocol.cv_reservoirs", 0, 1000), n));
         cv_n > 0) {
       const int folds = static_cast<int>(cfg.integer_in("protocol.cv_folds", 2, 100));
       cv = cross_validated_errors(s, d, c, cv_n, folds, o);
-      auto cv_row = ch4::make_row(id_,
+      auto cv_row = make_row(id(),
                                   fmt::format("test position error over all {} blocks (cross-validated, ICA units, {})",
                                               folds, cv_n == 1 ? std::string("reservoir 1")
                                                                : fmt::format("first {} reservoirs", cv_n)),
-                                  "d.u.", stat_of(cv.pooled), cfg, "thesis.test_error");
-      ch4::note_if_notable(cv_row, why);
+                                  "d.u.", make_statistic(cv.pooled), cfg, "thesis.test_error");
+      note_if_notable(cv_row, why);
       res.rows.push_back(cv_row);
     }
-    res.rows.push_back(ch4::make_row(id_, "test position error (SFA units, Bayesian decoding)", "d.u.",
+    res.rows.push_back(make_row(id(), "test position error (SFA units, Bayesian decoding)", "d.u.",
                                      stat_over(o, [](const auto& x) { return x.sfa_error; }), cfg, ""));
-    const Stat ica_sel = stat_over(o, [](const auto& x) { return x.ica_selectivity; });
-    const Stat sfa_sel = stat_over(o, [](const auto& x) { return x.sfa_selectivity; });
-    res.rows.push_back(ch4::make_row(id_, "median place selectivity of ICA units (fraction of visited cells above half range)",
+    const Statistic ica_sel = stat_over(o, [](const auto& x) { return x.ica_selectivity; });
+    const Statistic sfa_sel = stat_over(o, [](const auto& x) { return x.sfa_selectivity; });
+    res.rows.push_back(make_row(id(), "median place selectivity of ICA units (fraction of visited cells above half range)",
                                      "fraction", ica_sel, cfg, ""));
-    res.rows.push_back(ch4::make_row(id_, "median place selectivity of SFA units", "fraction", sfa_sel, cfg, ""));
+    res.rows.push_back(make_row(id(), "median place selectivity of SFA units", "fraction", sfa_sel, cfg, ""));
     res.claims.push_back({"ICA units are more place-selective than SFA units (" + env_ + ")",
                           ica_sel.mean < sfa_sel.mean,
                           fmt::format("median selectivity ICA {:.3f} vs SFA {:.3f} (smaller = more selective; {} reservoirs)",
                                       ica_sel.mean, sfa_sel.mean, ica_sel.n)});
-    const Stat ica_err = stat_over(o, [](const auto& x) { return x.ica_error; });
+    const Statistic ica_err = stat_over(o, [](const auto& x) { return x.ica_error; });
     const double arena = std::hypot(map.width, map.height);
     res.claims.push_back({"the ICA place cells localise the robot (" + env_ + ")", ica_err.mean < 0.25 * arena,
                           fmt::format("mean test error {:.1f} d.u. vs {:.1f} d.u. = a quarter of the arena's diagonal",
@@ -327,13 +320,13 @@ class RcSfaExperiment final : public Experiment {
     if (cfg.has("compare.map")) {
       Config static_cfg = cfg;
       static_cfg.set("world.map", cfg.string("compare.map"));
-      const auto g2 = ch4::load_geometry(static_cfg);
-      const Data d2 = record(static_cfg, g2, derive_seed(c.seed, {hash_name(id_), 2}), steps);
+      const auto g2 = load_geometry(static_cfg);
+      const Data d2 = record(static_cfg, g2, data_seed(c, {kSecondRecording}), steps);
       const auto o2 = run_reservoirs(settings_from_config(static_cfg, g2->spec()), d2, c, n, 0);
-      const Stat e2 = stat_over(o2, [](const auto& x) { return x.ica_error; });
-      auto static_row = ch4::make_row(id_, "test position error in the static " + cfg.string("compare.map") +
+      const Statistic e2 = stat_over(o2, [](const auto& x) { return x.ica_error; });
+      auto static_row = make_row(id(), "test position error in the static " + cfg.string("compare.map") +
                                                " (same reservoirs and length)", "d.u.", e2, cfg, "thesis.static_error");
-      ch4::note_if_notable(static_row, why);
+      note_if_notable(static_row, why);
       res.rows.push_back(static_row);
       res.claims.push_back({"the dynamic S6 is harder than the static S6", ica_err.mean > e2.mean,
                             fmt::format("mean test error {:.1f} d.u. with moving obstacles vs {:.1f} d.u. without",
@@ -392,18 +385,16 @@ class RcSfaExperiment final : public Experiment {
   }
 
  private:
-  std::string id_, env_, fig_, measures_;
+  std::string env_, fig_;
 };
 
 }  // namespace
 
 std::shared_ptr<const Experiment> make_sfa_s6() {
-  return std::make_shared<RcSfaExperiment>("ch7.sfa.S6", "S6", "Fig. 7.7",
-                                           "RC-SFA-ICA place cells in S6: Bayesian position error (Table 7.3)");
+  return std::make_shared<RcSfaExperiment>("ch7.sfa.S6", "S6", "Fig. 7.7");
 }
 std::shared_ptr<const Experiment> make_sfa_s6dyn() {
-  return std::make_shared<RcSfaExperiment>("ch7.sfa.S6dyn", "S6mov", "Fig. 7.8",
-                                           "RC-SFA-ICA in S6 with 11 moving obstacles: position error (Table 7.3)");
+  return std::make_shared<RcSfaExperiment>("ch7.sfa.S6dyn", "S6mov", "Fig. 7.8");
 }
 
 }  // namespace rcnav::experiments::ch7

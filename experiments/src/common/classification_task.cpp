@@ -1,13 +1,15 @@
-#include "ch4/classification_task.hpp"
+#include "common/classification_task.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "rcnav/engine/classification.hpp"
 #include "rcnav/engine/esn.hpp"
+#include "rcnav/engine/grid_search.hpp"
 #include "rcnav/kernels/error.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::experiments {
 
 Relabel parse_relabel(const std::string& text) {
   if (text == "none") return Relabel::None;
@@ -44,12 +46,53 @@ nlohmann::json steps_per_class(const ClassData& data) {
   return counts;
 }
 
+ClassificationOutcome percent_outcome(engine::CrossValidationResult result) {
+  ClassificationOutcome out;
+  const Index classes = result.folds.empty() ? 0 : result.folds.front().test_scores.true_positive_rate.size();
+  std::vector<std::vector<double>> tp(static_cast<std::size_t>(classes));
+  double train_sum = 0.0, test_sum = 0.0;
+  for (const engine::FoldResult& r : result.folds) {
+    FoldScore f;
+    f.test = r.scored;
+    const auto& train = r.train;
+    f.train_cr = train.samples > 0 ? 100.0 * static_cast<double>(train.correct) / static_cast<double>(train.samples) : NAN;
+    f.test_cr = r.test_scores.samples > 0 ? 100.0 * r.test_scores.classification_rate : NAN;
+    f.test_tp = 100.0 * r.test_scores.true_positive_rate;
+    for (Index c = 0; c < classes; ++c) tp[static_cast<std::size_t>(c)].push_back(f.test_tp(c));
+    train_sum += f.train_cr;
+    test_sum += f.test_cr;
+    out.folds.push_back(std::move(f));
+  }
+  const double n = static_cast<double>(out.folds.size());
+  out.train_cr = train_sum / n;
+  out.test_cr = test_sum / n;
+  out.test_tp = VectorXd::Constant(classes, NAN);
+  for (Index c = 0; c < classes; ++c) out.test_tp(c) = engine::make_statistic(tp[static_cast<std::size_t>(c)]).mean;
+  out.last_outputs = std::move(result.last_test_outputs);
+  out.last_readout = std::move(result.last_readout);
+  return out;
+}
+
+ClassificationOutcome last_fold_only(ClassificationOutcome all) {
+  if (all.folds.empty()) throw InvalidArgument("last_fold_only: the outcome has no fold");
+  FoldScore last = std::move(all.folds.back());
+  all.train_cr = last.train_cr;
+  all.test_cr = last.test_cr;
+  all.test_tp = last.test_tp;
+  all.folds = {std::move(last)};
+  return all;  // last_outputs and last_readout already belong to the last fold
+}
+
 ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, const ClassData& data, int folds,
                                          int first_fold) {
   const auto esn = engine::Esn::generate(spec, data.inputs.cols(), data.eval.cols());
-  const StateSeries s = harvest_series(esn, data.inputs);
+  const engine::HarvestedSeries s = engine::harvest_series(esn, data.inputs);
   const MatrixXd targets_rr = engine::downsample(spec, data.train);
-  return classify_folds(esn, s, targets_rr, data.eval, folds, first_fold);
+  engine::CrossValidationOptions o;
+  o.folds = folds;
+  o.first_fold = first_fold;
+  o.task = engine::TaskKind::Classification;
+  return percent_outcome(engine::cross_validate_series(esn, s, targets_rr, data.eval, o));
 }
 
 void add_tp_rows(ExperimentResult& res, const std::string& experiment, const std::vector<VectorXd>& per_reservoir_tp,
@@ -58,7 +101,7 @@ void add_tp_rows(ExperimentResult& res, const std::string& experiment, const std
   for (std::size_t k = 0; k < labels.size(); ++k) {
     std::vector<double> tp;
     for (const auto& v : per_reservoir_tp) tp.push_back(v(static_cast<Index>(k)));
-    auto row = make_row(experiment, prefix + std::to_string(labels[k]) + suffix, "%", stat_of(tp), config, "");
+    auto row = make_row(experiment, prefix + std::to_string(labels[k]) + suffix, "%", make_statistic(tp), config, "");
     if (k < thesis_tp.size()) row.thesis = thesis_tp[k];
     note_if_notable(row, why);
     res.rows.push_back(row);
@@ -130,18 +173,18 @@ std::vector<int> true_labels(const MatrixXd& eval, const std::vector<int>& label
   return predicted_labels(eval.middleRows(begin, end - begin), labels);
 }
 
-Stat add_cr_rows(ExperimentResult& res, const std::string& experiment, const std::vector<ClassificationOutcome>& outcomes,
+Statistic add_cr_rows(ExperimentResult& res, const std::string& experiment, const std::vector<ClassificationOutcome>& outcomes,
                  const std::string& tag, const Config& config, const std::string& key, const std::string& why) {
   std::vector<double> train, test;
   for (const auto& o : outcomes) train.push_back(o.train_cr), test.push_back(o.test_cr);
   const auto thesis = [&](const char* field) { return key.empty() ? std::string() : "thesis." + std::string(field) + key; };
-  auto row = make_row(experiment, "train CR (" + tag + ")", "%", stat_of(train), config, thesis("train_cr_"));
+  auto row = make_row(experiment, "train CR (" + tag + ")", "%", make_statistic(train), config, thesis("train_cr_"));
   note_if_notable(row, why);
   res.rows.push_back(row);
-  row = make_row(experiment, "test CR (" + tag + ")", "%", stat_of(test), config, thesis("test_cr_"), thesis("test_std_"));
+  row = make_row(experiment, "test CR (" + tag + ")", "%", make_statistic(test), config, thesis("test_cr_"), thesis("test_std_"));
   note_if_notable(row, why);
   res.rows.push_back(row);
-  return stat_of(test);
+  return make_statistic(test);
 }
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::experiments

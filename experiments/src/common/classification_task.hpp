@@ -8,12 +8,35 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ch4/ch4_common.hpp"
-#include "ch4/readout_fit.hpp"
+#include "common/protocol.hpp"
+#include "rcnav/engine/cross_validation.hpp"
 #include "rcnav/engine/reservoir_spec.hpp"
 #include "rcnav/kernels/types.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::experiments {
+
+// One scored fold in the tables' units (percent).
+struct FoldScore {
+  engine::Block test;        // original-rate rows tested
+  double train_cr = 0.0;     // percent, training rows (original rate)
+  double test_cr = 0.0;      // percent
+  VectorXd test_tp;          // percent per class, NaN where the fold has no positive row
+};
+
+// engine::cross_validate_series's classification result in percent, as the chapter 4 tables
+// report it: per fold, and means over the folds scored.
+struct ClassificationOutcome {
+  std::vector<FoldScore> folds;
+  double train_cr = 0.0, test_cr = 0.0;   // means over folds, percent
+  VectorXd test_tp;                       // NaN-skipping means over folds, percent
+  MatrixXd last_outputs;                  // g(y) at the original rate, test rows of the last fold
+  engine::Readout last_readout;           // readout of the last fold
+};
+ClassificationOutcome percent_outcome(engine::CrossValidationResult result);
+
+// The outcome of the last fold alone, as scoring folds - 1 .. folds - 1 gives it: a
+// cross-validated outcome also holds the train-then-test split's result.
+ClassificationOutcome last_fold_only(ClassificationOutcome all);
 
 // How the +-1 one-vs-all training targets are relabelled (Sec. 2.7).
 enum class Relabel {
@@ -39,7 +62,9 @@ ClassData make_class_data(MatrixXd inputs, const std::vector<int>& class_index, 
                           Relabel relabel);
 
 // Generates the reservoir of `spec` (its seed set by the caller), harvests the inputs once,
-// downsamples the training targets with the spec's rule, and scores folds first..folds-1.
+// downsamples the training targets with the spec's rule, and scores folds first..folds-1 of
+// engine::cross_validate_series (blocks of the rows after the warm-up, outputs upsampled to
+// the original rate and scored there).
 ClassificationOutcome run_classification(const engine::ReservoirSpec& spec, const ClassData& data, int folds,
                                          int first_fold);
 
@@ -90,7 +115,7 @@ std::vector<int> true_labels(const MatrixXd& eval, const std::vector<int>& label
 // reservoir) to `res`, each noted with `why` where it differs notably from the thesis value of
 // thesis.train_cr_<key>, thesis.test_cr_<key> +- thesis.test_std_<key> (no key: no thesis
 // value). Returns the test CR statistic.
-Stat add_cr_rows(ExperimentResult& res, const std::string& experiment, const std::vector<ClassificationOutcome>& outcomes,
+Statistic add_cr_rows(ExperimentResult& res, const std::string& experiment, const std::vector<ClassificationOutcome>& outcomes,
                  const std::string& tag, const Config& config, const std::string& key, const std::string& why);
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::experiments

@@ -1,4 +1,4 @@
-#include "ch4/epuck_data.hpp"
+#include "common/epuck_recording.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "rcnav/sims/epuck/waypoint.hpp"
 #include "rcnav/sims/rollout.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::experiments {
 namespace {
 
 sims::epuck::EpuckOptions epuck_from_config(const Config& config) {
@@ -88,4 +88,4 @@ EpuckRun record_epuck_run(const Config& config, std::uint64_t seed, std::int64_t
   return out;
 }
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::experiments

@@ -23,7 +23,7 @@
 #include "rcnav/sims/epuck/worlds.hpp"
 #include "rcnav/sims/recording.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::experiments {
 
 struct EpuckRun {
   sims::epuck::EpuckWorld world;
@@ -37,4 +37,4 @@ struct EpuckRun {
 // without waypoint paths.
 EpuckRun record_epuck_run(const Config& config, std::uint64_t seed, std::int64_t steps);
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::experiments

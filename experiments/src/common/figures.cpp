@@ -1,9 +1,9 @@
-#include "ch4/figures.hpp"
+#include "common/figures.hpp"
 
 #include <algorithm>
 #include <map>
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::experiments {
 
 std::vector<Segment> wall_segments(const sims::MapSpec& spec) {
   std::vector<Segment> out;
@@ -62,4 +62,4 @@ SvgPlot occupancy_plot(const std::string& title, const sims::MapSpec& spec, cons
   return plot;
 }
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::experiments

@@ -7,7 +7,7 @@
 #include "rcnav/sims/map.hpp"
 #include "rcnav/sims/recording.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::experiments {
 
 // The walls (and static objects) of a map as plot segments.
 std::vector<Segment> wall_segments(const sims::MapSpec& spec);
@@ -23,4 +23,4 @@ SvgPlot occupancy_plot(const std::string& title, const sims::MapSpec& spec, cons
                        const std::vector<int>& truth, const std::vector<int>& predicted, std::size_t begin,
                        std::size_t end, int stride);
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::experiments

@@ -1,23 +1,27 @@
-#include "ch4/ch4_common.hpp"
+#include "common/protocol.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
-#include <tbb/parallel_for.h>
 
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/threading.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::experiments {
 
-engine::ReservoirSpec reservoir_from_config(const Config& config, std::string_view table) {
+engine::ReservoirSpec reservoir_from_config(const Config& config, std::string_view table,
+                                            std::initializer_list<std::string_view> ignore) {
   const toml::node* node = config.table().get(table);
   if (node == nullptr || !node->is_table())
     throw InvalidArgument(fmt::format("{}: missing [{}] table in the config", config.origin(), table));
   engine::ReservoirSpec spec;
   for (const auto& [key, value] : *node->as_table()) {
+    if (std::find(ignore.begin(), ignore.end(), key.str()) != ignore.end()) continue;
     std::string text;
     if (const auto* s = value.as_string()) {
       text = s->get();
@@ -45,26 +49,8 @@ int reservoir_count(const RunContext& context) {
   return static_cast<int>(context.config.integer_in("protocol.reservoirs", 1, 100000));
 }
 
-Stat stat_of(const std::vector<double>& values) {
-  Stat s;
-  double sum = 0.0;
-  for (double v : values)
-    if (std::isfinite(v)) sum += v, ++s.n;
-  if (s.n == 0) return {NAN, NAN, 0};
-  s.mean = sum / s.n;
-  if (s.n < 2) {
-    s.std = NAN;
-    return s;
-  }
-  double ss = 0.0;
-  for (double v : values)
-    if (std::isfinite(v)) ss += (v - s.mean) * (v - s.mean);
-  s.std = std::sqrt(ss / (s.n - 1));
-  return s;
-}
-
 ResultRow make_row(const std::string& experiment, const std::string& metric, const std::string& unit,
-                   const Stat& stat, const Config& config, std::string_view thesis_key,
+                   const Statistic& stat, const Config& config, std::string_view thesis_key,
                    std::string_view thesis_std_key) {
   ResultRow row;
   row.experiment = experiment;
@@ -84,11 +70,16 @@ void note_if_notable(ResultRow& row, const std::string& why) {
 
 void for_each_reservoir(int count, Progress* progress, const std::function<void(int)>& body) {
   if (progress != nullptr) progress->add_stage(count);
-  tbb::parallel_for(0, count, [&](int r) {
-    SerialKernelScope serial;
-    body(r);
+  engine::for_each_reservoir(count, body, [&] {
     if (progress != nullptr) progress->advance();
   });
+}
+
+std::uint64_t data_seed(const RunContext& context, std::initializer_list<std::uint64_t> path) {
+  if (context.id.empty()) throw InvalidArgument("data_seed: the run context has no experiment ID");
+  std::vector<std::uint64_t> full{hash_name(context.id)};
+  full.insert(full.end(), path.begin(), path.end());
+  return derive_seed(context.seed, std::span<const std::uint64_t>(full));
 }
 
 std::uint64_t reservoir_seed(std::uint64_t base, int r, std::uint64_t purpose) {
@@ -97,4 +88,4 @@ std::uint64_t reservoir_seed(std::uint64_t base, int r, std::uint64_t purpose) {
 
 std::string fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digits); }
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::experiments

@@ -1,4 +1,4 @@
-#include "ch4/sinar_data.hpp"
+#include "common/sinar_recording.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "rcnav/sims/map.hpp"
 #include "rcnav/sims/sinar/navigator.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::experiments {
 
 std::shared_ptr<const sims::WorldGeometry> load_geometry(const Config& config) {
   const std::string map = config.string("world.map");
@@ -33,8 +33,8 @@ sims::sinar::RobotOptions robot_from_config(const Config& config) {
   return o;
 }
 
-ExplorerOptions explorer_from_config(const Config& config) {
-  ExplorerOptions o;
+sims::sinar::ExplorerOptions explorer_from_config(const Config& config) {
+  sims::sinar::ExplorerOptions o;
   o.safe_distance = config.number("controller.safe_distance");
   o.avoid_gain_deg = config.number("controller.avoid_gain_deg");
   o.target_gain = config.number("controller.target_gain");
@@ -77,7 +77,7 @@ sims::Recording record_run_with(const sims::sinar::RobotOptions& robot_options, 
   } else {
     auto controller_options = explorer_from_config(config);
     controller_options.max_turn_deg = robot_options.max_turn_deg;
-    teacher = std::make_unique<ExplorerController>(sim, controller_options);
+    teacher = std::make_unique<sims::sinar::ExplorerController>(sim, controller_options);
   }
   sims::Controller& controller = *teacher;
   controller.reset(derive_seed(seed, {7}));
@@ -148,4 +148,4 @@ std::vector<int> location_labels(const sims::MapSpec& spec) { return sorted_labe
 std::vector<int> event_labels(const sims::MapSpec& spec) { return sorted_labels(spec.events); }
 std::vector<int> room_labels(const sims::MapSpec& spec) { return sorted_labels(spec.rooms); }
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::experiments

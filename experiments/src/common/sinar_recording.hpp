@@ -6,7 +6,7 @@
 // Config keys read (all required in the experiment's config file):
 //   world.map                 "S6" (a map of sims/worlds) or a path to a map .toml file
 //   robot.sensors, robot.distance_noise, robot.radius, robot.speed, robot.turn_noise_deg
-//   controller.*              ExplorerOptions fields (explorer.hpp)
+//   controller.*              sims::sinar::ExplorerOptions fields (rcnav/sims/sinar/explorer.hpp)
 // Optional:
 //   controller.kind           "explorer" (default) or "navigator": sims' shortest-path target
 //                             seeker (rcnav/sims/sinar/navigator.hpp), which drives to the one
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "ch4/explorer.hpp"
+#include "rcnav/sims/sinar/explorer.hpp"
 #include "rcnav/experiments/config.hpp"
 #include "rcnav/kernels/types.hpp"
 #include "rcnav/sims/recording.hpp"
@@ -27,13 +27,13 @@
 #include "rcnav/sims/sinar/robot.hpp"
 #include "rcnav/sims/world.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::experiments {
 
 // Loads "world.map" (a world name or a path ending in .toml) once per call.
 std::shared_ptr<const sims::WorldGeometry> load_geometry(const Config& config);
 
 sims::sinar::RobotOptions robot_from_config(const Config& config);
-ExplorerOptions explorer_from_config(const Config& config);
+sims::sinar::ExplorerOptions explorer_from_config(const Config& config);
 std::string controller_kind(const Config& config);  // validated "explorer" or "navigator"
 sims::sinar::NavigatorOptions navigator_from_config(const Config& config);
 
@@ -70,4 +70,4 @@ std::vector<int> location_labels(const sims::MapSpec& spec);
 std::vector<int> event_labels(const sims::MapSpec& spec);
 std::vector<int> room_labels(const sims::MapSpec& spec);
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::experiments

@@ -6,6 +6,7 @@
 #include <map>
 #include <mutex>
 
+#include "rcnav/experiments/configs.hpp"
 #include "rcnav/kernels/error.hpp"
 
 namespace rcnav::experiments {
@@ -75,6 +76,16 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 }  // namespace
+
+CatalogueExperiment::CatalogueExperiment(std::string id) {
+  const auto& all = catalogue();
+  const auto it = std::find_if(all.begin(), all.end(), [&](const CatalogueEntry& e) { return e.id == id; });
+  if (it == all.end()) throw InvalidArgument(fmt::format("experiment '{}' is not in the catalogue", id));
+  entry_ = *it;
+  (void)embedded_config(entry_.id);  // throws when the config is missing
+}
+
+std::string CatalogueExperiment::default_config() const { return std::string(embedded_config(entry_.id)); }
 
 void register_experiment(std::shared_ptr<const Experiment> experiment) {
   std::lock_guard lock(g_mutex);

@@ -48,7 +48,7 @@ RunSummary run_experiment(const Experiment& experiment, const RunOptions& option
   Progress progress(experiment.id(), 1, options.quiet);
   RunContext context{config, options.protocol, options.out_dir,
                      derive_seed(options.seed, {hash_name(experiment.id())}), options.reservoirs,
-                     &progress};
+                     &progress, experiment.id()};
   summary.result = experiment.run(context);
   progress.finish();
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,4 +1,4 @@
-#include "ch4/explorer.hpp"
+#include "rcnav/sims/sinar/explorer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "rcnav/sims/sensors.hpp"
 #include "rcnav/sims/world.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::sims::sinar {
 
 namespace {
 void require(bool ok, const char* field, double value) {
@@ -75,4 +75,4 @@ sims::Action ExplorerController::act(const sims::Observation& obs) {
   return {turn, 0.0};
 }
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::sims::sinar

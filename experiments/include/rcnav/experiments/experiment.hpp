@@ -21,6 +21,7 @@ struct RunContext {
   std::uint64_t seed = 0;                 // base of every random stream of this run
   int reservoirs = 0;                     // 0 = take from config ("protocol.reservoirs")
   Progress* progress = nullptr;           // may be null
+  std::string id;                         // the experiment's ID (set by the runner)
 };
 
 class Experiment {

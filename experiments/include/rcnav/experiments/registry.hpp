@@ -17,6 +17,23 @@ struct CatalogueEntry {
 // Every experiment ID of REPRODUCTION.md section 13, in thesis order.
 const std::vector<CatalogueEntry>& catalogue();
 
+// An experiment of the catalogue: its chapter and what it measures come from the catalogue
+// entry, its default config from experiments/configs/<id>.toml (configs.hpp). A subclass
+// implements run() only. Adding an experiment: one source file with the subclass and its
+// make_ factory, one config file, and one line in experiments/src/builtin_experiments.def.
+class CatalogueExperiment : public Experiment {
+ public:
+  // InvalidArgument if `id` is not in the catalogue or has no embedded config.
+  explicit CatalogueExperiment(std::string id);
+  std::string id() const final { return entry_.id; }
+  int chapter() const final { return entry_.chapter; }
+  std::string measures() const final { return entry_.measures; }
+  std::string default_config() const final;
+
+ private:
+  CatalogueEntry entry_;
+};
+
 // Registered (implemented) experiments.
 void register_experiment(std::shared_ptr<const Experiment> experiment);
 std::shared_ptr<const Experiment> find_experiment(const std::string& id);  // null if none

@@ -1,5 +1,5 @@
 #pragma once
-// The data-generating controller of the chapter 4 SINAR experiments: a reactive explorer that
+// A data-generating (teacher) controller of the SINAR experiments (chapters 4, 6, 7): a reactive explorer that
 // avoids obstacles and is attracted by the visible (yellow) target, standing in for the
 // thesis's "SINAR controller" (an INASY network trained by reinforcement learning, whose
 // weights are not published; the thesis says any reactive controller would do, Sec. 4.4.3.1).
@@ -20,7 +20,7 @@
 #include "rcnav/sims/controller.hpp"
 #include "rcnav/sims/robot_sim.hpp"
 
-namespace rcnav::experiments::ch4 {
+namespace rcnav::sims::sinar {
 
 struct ExplorerOptions {
   double safe_distance = 60.0;   // d.u.: obstacles nearer than this repel
@@ -48,4 +48,4 @@ class ExplorerController final : public sims::Controller {
   double last_turn_ = 0.0;
 };
 
-}  // namespace rcnav::experiments::ch4
+}  // namespace rcnav::sims::sinar
