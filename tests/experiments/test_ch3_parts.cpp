@@ -127,7 +127,7 @@ TEST_CASE("inputs are distance, colour, then the selector", "[ch3][parts]") {
   REQUIRE(v[1] == 0.2);
   REQUIRE_THROWS_AS(fill_inputs({3, true, false}, obs, u), InvalidArgument);
   REQUIRE(mean_abs_step({0.0, 1.0, -1.0}) == Approx(1.5));
-  const auto ms = make_statistic({1.0, 2.0, 3.0});
+  const auto ms = rcnav::engine::make_statistic({1.0, 2.0, 3.0});  // ch3 rows use the engine statistic
   REQUIRE(ms.mean == 2.0);
   REQUIRE(ms.std == Approx(1.0));
 }
