@@ -33,6 +33,12 @@ class GramAccumulator {
   // Shapes must match (InvalidArgument otherwise), except that an empty accumulator
   // (default-constructed) merges as the identity on either side.
   void merge(const GramAccumulator& other);
+  // Sums computed elsewhere, e.g. the updated and downdated totals of a sliding window
+  // (kernels/sliding_gram.hpp), so that ridge_solve can take them. xtx: features x features
+  // (its upper triangle is used and mirrored), xty: features x outputs, yty: outputs,
+  // samples >= 0. Throws InvalidArgument for features < 1, mismatched shapes or non-finite sums.
+  // Defined in gram_from_sums.cpp.
+  static GramAccumulator from_sums(MatrixXd xtx, MatrixXd xty, VectorXd yty, Index samples);
 
   Index features() const noexcept { return xtx_.rows(); }
   Index outputs() const noexcept { return xty_.cols(); }
