@@ -101,7 +101,9 @@ Index greedy_action(const Eigen::Ref<const VectorXd>& scores, Rng* rng) {
   const double best = scores.maxCoeff();
   Index tied = 0;
   for (Index a = 0; a < scores.size(); ++a) tied += scores(a) == best ? 1 : 0;
-  Index pick = rng != nullptr && tied > 1 ? static_cast<Index>(rng->below(static_cast<std::uint64_t>(tied))) : 0;
+  Index pick = 0;  // which of the tied actions, in index order
+  if (rng != nullptr && tied > 1)
+    pick = static_cast<Index>(rng->below(static_cast<std::uint64_t>(tied)));
   for (Index a = 0; a < scores.size(); ++a)
     if (scores(a) == best && pick-- == 0) return a;
   return 0;  // unreachable: NaN scores never compare equal, but the weights are finite
