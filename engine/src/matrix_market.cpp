@@ -1,7 +1,9 @@
 // Matrix Market files (NIST text format) for sparse weight matrices, and the .npy/.mtx choice.
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -17,6 +19,14 @@ namespace {
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;
+}
+
+// A line of the file as a message may show it: control and non-ASCII bytes as \xNN, at most
+// 60 characters (a binary file has no line breaks).
+std::string printable(const std::string& line) {
+  std::string out;
+  for (unsigned char c : line.substr(0, 60)) out += c >= 0x20 && c < 0x7f ? std::string(1, static_cast<char>(c)) : fmt::format("\\x{:02x}", c);
+  return line.size() > 60 ? out + "..." : out;
 }
 
 }  // namespace
@@ -47,13 +57,13 @@ Eigen::SparseMatrix<double> load_matrix_market(const std::filesystem::path& path
     throw InvalidArgument(fmt::format("{}: line 1: not a %%MatrixMarket matrix header", where));
   const bool coordinate = format == "coordinate";
   if (!coordinate && format != "array")
-    throw InvalidArgument(fmt::format("{}: format '{}' is not coordinate or array", where, format));
+    throw InvalidArgument(fmt::format("{}: format '{}' is not coordinate or array", where, printable(format)));
   if (field != "real" && field != "integer" && field != "double" && !(coordinate && field == "pattern"))
     throw InvalidArgument(fmt::format("{}: field '{}' is not supported (real, integer{})", where,
-                                      field, coordinate ? ", pattern" : ""));
+                                      printable(field), coordinate ? ", pattern" : ""));
   const bool symmetric = symmetry == "symmetric";
   if (!symmetric && symmetry != "general")
-    throw InvalidArgument(fmt::format("{}: symmetry '{}' is not general or symmetric", where, symmetry));
+    throw InvalidArgument(fmt::format("{}: symmetry '{}' is not general or symmetric", where, printable(symmetry)));
 
   Index line_no = 1;
   auto next_data_line = [&](std::string& l) {
@@ -71,7 +81,24 @@ Eigen::SparseMatrix<double> load_matrix_market(const std::filesystem::path& path
   size_line >> rows >> cols;
   if (coordinate) size_line >> entries;
   if (!size_line || rows < 0 || cols < 0 || (coordinate && entries < 0))
-    throw InvalidArgument(fmt::format("{}: line {}: bad size line '{}'", where, line_no, line));
+    throw InvalidArgument(fmt::format("{}: line {}: bad size line '{}'", where, line_no, printable(line)));
+  // Refused before anything is allocated: sparse indices are 32-bit, an entry takes at least
+  // 4 bytes of the file ("1 1\n") and an array value 2 ("1\n").
+  constexpr long long max_dim = std::numeric_limits<int>::max();
+  if (rows > max_dim || cols > max_dim)
+    throw InvalidArgument(fmt::format("{}: line {}: {} x {} exceeds the largest dimension {}", where, line_no, rows,
+                                      cols, max_dim));
+  std::error_code ec;
+  const auto file_bytes = static_cast<double>(std::filesystem::file_size(path, ec));
+  const double cells = static_cast<double>(rows) * static_cast<double>(cols);
+  if (coordinate && static_cast<double>(entries) > cells)
+    throw InvalidArgument(fmt::format("{}: line {}: {} entries do not fit in {} x {}", where, line_no, entries, rows,
+                                      cols));
+  const double needed = coordinate ? 4.0 * static_cast<double>(entries) : 2.0 * (symmetric ? cells / 2 : cells);
+  if (!ec && needed > file_bytes)
+    throw InvalidArgument(fmt::format("{}: line {}: {} {} announced, but the file has only {} bytes", where, line_no,
+                                      coordinate ? entries : rows * cols, coordinate ? "entries" : "values",
+                                      static_cast<long long>(file_bytes)));
 
   std::vector<Eigen::Triplet<double>> triplets;
   if (coordinate) {
@@ -85,7 +112,7 @@ Eigen::SparseMatrix<double> load_matrix_market(const std::filesystem::path& path
       entry >> i >> j;
       if (field != "pattern") entry >> v;
       if (!entry || i < 1 || i > rows || j < 1 || j > cols)
-        throw InvalidArgument(fmt::format("{}: line {}: bad entry '{}'", where, line_no, line));
+        throw InvalidArgument(fmt::format("{}: line {}: bad entry '{}'", where, line_no, printable(line)));
       triplets.emplace_back(static_cast<int>(i - 1), static_cast<int>(j - 1), v);
       if (symmetric && i != j) triplets.emplace_back(static_cast<int>(j - 1), static_cast<int>(i - 1), v);
     }
@@ -98,7 +125,7 @@ Eigen::SparseMatrix<double> load_matrix_market(const std::filesystem::path& path
         std::istringstream entry(line);
         double v = 0.0;
         entry >> v;
-        if (!entry) throw InvalidArgument(fmt::format("{}: line {}: bad value '{}'", where, line_no, line));
+        if (!entry) throw InvalidArgument(fmt::format("{}: line {}: bad value '{}'", where, line_no, printable(line)));
         if (v == 0.0) continue;
         triplets.emplace_back(static_cast<int>(i), static_cast<int>(j), v);
         if (symmetric && i != j) triplets.emplace_back(static_cast<int>(j), static_cast<int>(i), v);

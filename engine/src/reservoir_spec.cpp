@@ -1,6 +1,8 @@
 // ReservoirSpec checks and derived quantities (leak rates of pools).
 #include "rcnav/engine/reservoir_spec.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 
 #include <fmt/format.h>
@@ -24,6 +26,23 @@ void require_nonnegative(std::string_view field, double v) {
 
 void require_rate(std::string_view field, double v) {
   require(std::isfinite(v) && v > 0.0 && v <= 1.0, field, v, "must be in (0, 1]");
+}
+
+// Largest n_r validate() accepts (keeps n_r^2 and 32-bit sparse indices exact; docs/cli.md).
+// A spec whose W would need more memory than the machine has is refused too, before anything
+// is allocated.
+constexpr Index kMaxReservoirSize = 1'000'000;
+
+double physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+// Peak bytes of generating W: 16-byte triplets of its nonzeros, then the operator (dense
+// 8 n^2 or CSR 12 per nonzero, whichever is smaller, as the density crossover picks).
+double weight_bytes(Index size, double fraction) {
+  const double n = static_cast<double>(size), nonzeros = n * n * fraction;
+  return 16.0 * nonzeros + std::min(8.0 * n * n, 12.0 * nonzeros + 4.0 * n);
 }
 
 }  // namespace
@@ -70,7 +89,15 @@ VectorXd ReservoirSpec::leak_rates() const {
 
 void ReservoirSpec::validate() const {
   if (size < 1) throw InvalidArgument(fmt::format("size: {} must be >= 1", size));
+  if (size > kMaxReservoirSize)
+    throw InvalidArgument(fmt::format("size: {} must be <= {}", size, kMaxReservoirSize));
   require_fraction("reservoir_fraction", reservoir_fraction);
+  // Refused before anything is allocated (a bad_alloc or the OOM killer would come later).
+  if (const double need = weight_bytes(size, reservoir_fraction), have = physical_memory_bytes();
+      have > 0 && need > have)
+    throw InvalidArgument(fmt::format(
+        "size: {} with reservoir_fraction {} needs about {:.3g} GB for W, more than this machine's {:.3g} GB of memory",
+        size, reservoir_fraction, need / 1e9, have / 1e9));
   require_nonnegative("spectral_radius", spectral_radius);
   require_fraction("input_fraction", input_fraction);
   require_nonnegative("input_scaling", input_scaling);

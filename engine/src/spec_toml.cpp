@@ -103,13 +103,23 @@ std::string get_field(const ReservoirSpec& spec, std::string_view name) {
   return json_to_toml_text(detail::require_field(name).get(spec));
 }
 
+// Messages are one line whatever the input holds: control bytes become \xNN.
+static std::string printable(std::string_view text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
+    else out += static_cast<char>(c);
+  }
+  return out;
+}
+
 ReservoirSpec parse_spec_toml(std::string_view text, std::string_view source) {
   toml::table table;
   try {
     table = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     throw InvalidArgument(fmt::format("{}: TOML syntax error at line {}: {}", source,
-                                      e.source().begin.line, e.description()));
+                                      e.source().begin.line, printable(e.description())));
   }
   try {
     ReservoirSpec spec;
@@ -117,7 +127,7 @@ ReservoirSpec parse_spec_toml(std::string_view text, std::string_view source) {
     spec.validate();
     return spec;
   } catch (const InvalidArgument& e) {
-    throw InvalidArgument(fmt::format("{}: {}", source, e.what()));
+    throw InvalidArgument(fmt::format("{}: {}", source, printable(e.what())));
   }
 }
 

@@ -128,7 +128,7 @@ Command add_demo(CLI::App& root) {
   app->add_option("--size", args->size, "reservoir units n_r")->capture_default_str();
   app->add_option("--train", args->train, "training steps (the first 100 are warm-up)")->capture_default_str();
   app->add_option("--test", args->test, "test steps")->capture_default_str();
-  app->add_option("--seed", args->seed, "seed of the reservoir weights")->capture_default_str();
+  app->add_option("--seed", args->seed, "seed of the reservoir weights")->check(non_negative_integer())->capture_default_str();
   return {app, [args] { demo(*args); }};
 }
 

@@ -29,7 +29,7 @@ void add_run_flags(CLI::App* cmd, RunOptions& run, ProtocolFlags& p, std::string
   cmd->add_option("--set", run.overrides, "override a config parameter: key=value (repeatable)");
   cmd->add_option("--reservoirs", run.reservoirs, "number of random reservoirs (0 = from the config)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", run.seed, "base seed of every random stream")->capture_default_str();
+  cmd->add_option("--seed", run.seed, "base seed of every random stream")->check(non_negative_integer())->capture_default_str();
   cmd->add_option("--out", out, "output folder")->capture_default_str();
   cmd->add_flag("--quiet", run.quiet, "no progress output");
 }
@@ -94,8 +94,10 @@ Command add_sweep(CLI::App& root) {
             for (const auto& g : *grid) o->grid.push_back(GridAxis::parse(g));
             o->run.out_dir = out->empty() ? std::filesystem::path("out") / (*id + "-sweep") : std::filesystem::path(*out);
             const auto n = run_sweep(*e, *o);
-            fmt::print("{} sweep: {} points finished now, {} in {} (table.csv, points.jsonl)\n", *id, n,
-                       read_points(o->run.out_dir / "points.jsonl").size(), o->run.out_dir.string());
+            std::size_t finished = 0;
+            for (const auto& p : read_points(o->run.out_dir / "points.jsonl")) finished += !point_failed(p);
+            fmt::print("{} sweep: {} points finished now, {} in {} (table.csv, points.jsonl)\n", *id, n, finished,
+                       o->run.out_dir.string());
           }};
 }
 
@@ -105,10 +107,19 @@ Command add_merge(CLI::App& root) {
   auto out = std::make_shared<std::string>();
   cmd->add_option("folders", *dirs, "sweep folders (each with points.jsonl)")->required();
   cmd->add_option("--out", *out, "output folder")->required();
+  auto partial = std::make_shared<bool>(false);
+  cmd->add_flag("--partial", *partial, "merge even when points of the grid are missing (they are listed)");
   return {cmd, [=] {
             std::vector<std::filesystem::path> paths(dirs->begin(), dirs->end());
-            const auto n = merge_sweeps(paths, *out);
-            fmt::print("merged {} points into {}\n", n, *out);
+            const auto m = merge_sweeps(paths, *out, *partial);
+            if (m.points < m.expected) {
+              fmt::print(stderr, "rcnav merge: warning: {} of {} points are missing (--partial)\n",
+                         m.expected - m.points, m.expected);
+              fmt::print("merged {} of {} points into {} ({} missing)\n", m.points, m.expected, *out,
+                         m.expected - m.points);
+            } else {
+              fmt::print("merged {} points into {}\n", m.points, *out);
+            }
           }};
 }
 

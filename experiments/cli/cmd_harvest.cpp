@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "common.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/model_io.hpp"
@@ -32,6 +34,7 @@ struct HarvestArgs {
   std::uint64_t seed = 1;
   long long steps = -1;
   bool float32 = false;
+  bool leak_given = false, steps_given = false, spec_given = false;  // given on the command line, even as ""
 };
 
 bool given(const std::string& s) { return !s.empty(); }
@@ -44,6 +47,7 @@ ReservoirMatrix<double> load_reservoir_matrix(const std::string& path) {
     const npy::Array a = load_array("--W", path);
     const MatrixXd W = matrix_argument("--W", path, a);
     if (W.rows() != W.cols()) throw ArgumentError("--W", path, "must be square, got shape " + shape_of(a));
+    if (W.rows() == 0) throw ArgumentError("--W", path, "is empty, shape " + shape_of(a));
     return ReservoirMatrix<double>::from_dense(W);
   }
   if (!fs::exists(path)) throw ArgumentError("--W", path, "no such file");
@@ -58,7 +62,8 @@ ReservoirMatrix<double> load_reservoir_matrix(const std::string& path) {
   if (W.rows() != W.cols())
     throw ArgumentError("--W", path,
                         "must be square, got " + std::to_string(W.rows()) + " x " + std::to_string(W.cols()));
-  if (!W.to_dense().allFinite()) throw ArgumentError("--W", path, "holds NaN or Inf");
+  if (W.rows() == 0) throw ArgumentError("--W", path, "is empty, 0 x 0");
+  // (load_weight_matrix has refused NaN and Inf; a dense copy of a large sparse W would not fit)
   return W;
 }
 
@@ -160,6 +165,9 @@ void harvest(const HarvestArgs& a) {
                               " rows, --u has " + std::to_string(u.items.size()) + " of " +
                               std::to_string(u.length()) + (u.batched != y.batched ? " (one is 3-D, one is not)" : ""));
   }
+  if (a.steps_given && a.steps < 0) throw ArgumentError("--steps", std::to_string(a.steps), "must be >= 0");
+  if (a.leak_given && a.leak.empty()) throw ArgumentError("--leak", "\"\"", "must be a number in (0, 1] or an .npy file");
+  if (a.spec_given && a.spec.empty()) throw ArgumentError("--spec", "\"\"", "must name a TOML file");
   if (a.steps >= 0 && (given(a.u) || given(a.teacher)))
     throw ArgumentError("--steps", std::to_string(a.steps), "is only for runs without --u and --teacher");
 
@@ -174,6 +182,7 @@ void harvest(const HarvestArgs& a) {
     for (const auto& [name, value] : {std::pair{"--W", &a.W}, {"--Win", &a.Win}, {"--bias", &a.bias}, {"--Wfb", &a.Wfb}})
       if (given(*value)) throw ArgumentError(name, *value, "cannot be combined with --spec (the spec generates it)");
     if (!fs::exists(a.spec)) throw ArgumentError("--spec", a.spec, "no such file");
+    if (fs::is_directory(a.spec)) throw ArgumentError("--spec", a.spec, "is a folder, not a TOML file");
     engine::ReservoirSpec spec;
     try {
       spec = engine::load_spec_toml(a.spec);
@@ -227,6 +236,11 @@ void harvest(const HarvestArgs& a) {
   Index T = given(a.u) ? u.length() : given(a.teacher) ? y.length() : static_cast<Index>(a.steps);
   if (T < 0) throw ArgumentError("--u", "", "is required (or --steps N for a run without inputs)");
   const std::size_t B = given(a.u) ? u.items.size() : given(a.teacher) ? y.items.size() : 1;
+  // The states are held about three times (step precision, double, the output array).
+  require_memory(given(a.u) ? "--u" : given(a.teacher) ? "--teacher" : "--steps",
+                 given(a.u) ? a.u : given(a.teacher) ? a.teacher : std::to_string(T),
+                 3.0 * 8.0 * static_cast<double>(B) * static_cast<double>(T) * static_cast<double>(op.size()),
+                 fmt::format("{} x {} x {} states", B, T, op.size()));
   std::vector<MatrixXd> inputs = given(a.u) ? u.items : std::vector<MatrixXd>(B, MatrixXd(T, 0));
   const bool batched = given(a.u) ? u.batched : given(a.teacher) && y.batched;
 
@@ -264,18 +278,23 @@ Command add_harvest(CLI::App& root) {
   app->add_option("--Wfb", args->Wfb, "output-feedback weights (n_r, n_o); needs --teacher");
   app->add_option("--teacher", args->teacher, "teacher outputs (T, n_o) or (B, T, n_o), fed back through --Wfb");
   app->add_option("--u", args->u, "inputs (T, n_i) or (B, T, n_i); a 1-D array is (T, 1)");
-  app->add_option("--steps", args->steps, "run length when there is neither --u nor --teacher");
-  app->add_option("--spec", args->spec, "generate the weights from a ReservoirSpec TOML file instead of --W ...");
+  auto* steps = app->add_option("--steps", args->steps, "run length when there is neither --u nor --teacher");
+  auto* spec = app->add_option("--spec", args->spec, "generate the weights from a ReservoirSpec TOML file instead of --W ...");
   app->add_option("--save-weights", args->save_weights, "with --spec: save the generated model into this folder");
-  app->add_option("--leak", args->leak,
+  auto* leak = app->add_option("--leak", args->leak,
                   "leak rate in (0, 1], or an .npy file of n_r per-unit rates (default 1, or the spec's)");
   app->add_option("--leak-form", args->leak_form, "'after' (2.9, default) or 'over' (2.10) the nonlinearity");
   app->add_option("--noise", args->noise, "state-noise VARIANCE of (2.20) (std = sqrt); default 0, or the spec's");
   app->add_option("--seed", args->seed, "seed of the state noise (sequence b uses derive_seed(seed, {b}))")
-      ->capture_default_str();
+      ->check(non_negative_integer())->capture_default_str();
   app->add_flag("--float32", args->float32, "run the reservoir step in single precision");
   app->add_option("--out", args->out, "output states (.npy)")->required();
-  return {app, [args] { harvest(*args); }};
+  return {app, [args, steps, spec, leak] {
+            args->steps_given = steps->count() > 0;
+            args->spec_given = spec->count() > 0;
+            args->leak_given = leak->count() > 0;
+            harvest(*args);
+          }};
 }
 
 }  // namespace rcnav::cli

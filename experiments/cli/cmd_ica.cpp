@@ -32,6 +32,7 @@ void save_model(const std::string& dir, const kernels::FastIcaModel& model) {
 
 void ica(const IcaArgs& a) {
   require_output_folder("--out", a.out);
+  if (!a.save_model.empty()) require_model_folder("--save-model", a.save_model);
   kernels::FastIcaOptions options;
   try {
     options.fun = kernels::ica_nonlinearity_from_name(a.fun);
@@ -61,8 +62,10 @@ void ica(const IcaArgs& a) {
   const auto fit_start = std::chrono::steady_clock::now();  // the fit alone, not file I/O
   const kernels::FastIcaModel model = kernels::fit_fastica(X, options);
   const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
-  save_matrix_argument("--out", a.out, model.transform(X));
+  // The model first, --out last: a failed --save-model leaves an existing --out untouched.
+  const MatrixXd Y = model.transform(X);
   if (!a.save_model.empty()) save_model(a.save_model, model);
+  save_matrix_argument("--out", a.out, Y);
   std::cout << fmt::format("ica: {} rows, {} inputs, {} components, fun {}, {} decorrelation, iterations: {}, "
                            "converged: {}, kurtosis [{} .. {}], fit {:.3f} s\n",
                            X.rows(), X.cols(), model.outputs(), a.fun, a.decorrelation, model.iterations(),
@@ -87,7 +90,7 @@ Command add_ica(CLI::App& root) {
   app->add_option("--fun", args->fun, "nonlinearity: pow3 (g = u^3) or gauss (g = u exp(-u^2/2))")
       ->capture_default_str();
   app->add_option("--decorrelation", args->decorrelation, "symmetric or deflation")->capture_default_str();
-  app->add_option("--seed", args->seed, "seed of the random initial unmixing matrix")->capture_default_str();
+  app->add_option("--seed", args->seed, "seed of the random initial unmixing matrix")->check(non_negative_integer())->capture_default_str();
   app->add_option("--tol", args->tol, "convergence tolerance on |<w+, w>| - 1")->capture_default_str();
   app->add_option("--max-iter", args->max_iter, "iteration cap (per unit with deflation)")->capture_default_str();
   app->add_option("--out", args->out, "output components (.npy)")->required();

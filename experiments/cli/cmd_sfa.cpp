@@ -33,6 +33,7 @@ void save_model(const std::string& dir, const kernels::SfaModel& model) {
 
 void sfa(const SfaArgs& a) {
   require_output_folder("--out", a.out);
+  if (!a.save_model.empty()) require_model_folder("--save-model", a.save_model);
   if (a.out_dim < 1) throw ArgumentError("--out-dim", std::to_string(a.out_dim), "must be >= 1");
   if (!(a.cutoff >= 0.0 && a.cutoff < 1.0))
     throw ArgumentError("--cutoff", number_text(a.cutoff), "must be in [0, 1)");
@@ -50,8 +51,10 @@ void sfa(const SfaArgs& a) {
   const kernels::SfaModel model = kernels::fit_sfa(X, options);
   const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
 
-  save_matrix_argument("--out", a.out, model.transform(X));
+  // The model first, --out last: a failed --save-model leaves an existing --out untouched.
+  const MatrixXd Y = model.transform(X);
   if (!a.save_model.empty()) save_model(a.save_model, model);
+  save_matrix_argument("--out", a.out, Y);
   std::cout << fmt::format("sfa: {} rows, {} inputs, {} outputs, {} degenerate input directions dropped, "
                            "Delta [{} .. {}], fit {:.3f} s\n",
                            T, n, model.outputs(), model.dropped_dimensions(), number_text(model.delta()(0)),

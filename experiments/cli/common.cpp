@@ -1,5 +1,11 @@
 #include "common.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -23,6 +29,29 @@ std::string without_path(std::string message, const std::string& path) {
   const std::string inner = " " + path + ":";
   if (const auto at = message.find(inner); at != std::string::npos) message.replace(at, inner.size(), ":");
   return message;
+}
+
+// Temporary files ".<name>.tmp-<pid>-<k>" beside `path` whose process is gone (killed while it
+// wrote, so it could not remove them) are deleted before a new write of `path`.
+void remove_stale_temporaries(const std::string& path) {
+  const fs::path p(path);
+  const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  const std::string prefix = "." + p.filename().string() + ".tmp-";
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const auto dash = rest.find('-');
+    if (dash == std::string::npos || dash == 0) continue;
+    char* stop = nullptr;
+    const long pid = std::strtol(rest.c_str(), &stop, 10);
+    if (stop != rest.c_str() + dash || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      fs::remove(it->path(), ignored);
+    }
+  }
 }
 
 }  // namespace
@@ -149,7 +178,34 @@ void require_output_folder(const std::string& argument, const std::string& path)
   if (fs::is_directory(p, ec)) throw ArgumentError(argument, path, "is a folder");
 }
 
+void require_model_folder(const std::string& argument, const std::string& dir) {
+  std::error_code ec;
+  fs::path p(dir);
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec)) throw ArgumentError(argument, dir, "is a file, not a folder");
+  for (p = p.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+  }
+  if (!p.empty() && !fs::is_directory(p, ec)) throw ArgumentError(argument, dir, p.string() + " is not a folder");
+}
+
+void require_memory(const std::string& argument, const std::string& value, double bytes, const std::string& what) {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  const double have = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+  if (have > 0 && bytes > have)
+    throw ArgumentError(argument, value,
+                        fmt::format("{} need about {:.3g} GB, more than this machine's {:.3g} GB of memory", what,
+                                    bytes / 1e9, have / 1e9));
+}
+
+CLI::Validator non_negative_integer() {
+  return CLI::Validator(
+      [](std::string& text) {
+        return !text.empty() && text.front() == '-' ? std::string("must be >= 0, got ") + text : std::string();
+      },
+      "UINT");
+}
+
 void save_array(const std::string& argument, const std::string& path, const npy::Array& a) {
+  remove_stale_temporaries(path);
   try {
     npy::save(path, a);
   } catch (const IoError& e) {
@@ -158,6 +214,7 @@ void save_array(const std::string& argument, const std::string& path, const npy:
 }
 
 void save_matrix_argument(const std::string& argument, const std::string& path, const MatrixXd& m) {
+  remove_stale_temporaries(path);
   try {
     npy::save_matrix(path, m);
   } catch (const IoError& e) {

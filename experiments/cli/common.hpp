@@ -94,6 +94,14 @@ std::string number_text(double v);
 
 // Fails early (before any work) when the folder of an output path does not exist.
 void require_output_folder(const std::string& argument, const std::string& path);
+// Fails early when a model folder cannot be made: a file is in the way, or the nearest
+// existing folder above it is not a folder.
+void require_model_folder(const std::string& argument, const std::string& dir);
+// Refuses, before allocating, a result of `bytes` that would not fit in this machine's memory:
+// ArgumentError "<argument> <value>: <what> need about X GB, more than this machine's Y GB".
+void require_memory(const std::string& argument, const std::string& value, double bytes, const std::string& what);
+// A CLI11 check for unsigned integers: CLI11 would wrap "-1" to 2^64 - 1.
+CLI::Validator non_negative_integer();
 // Writes atomically; IoError becomes an ArgumentError naming the argument.
 void save_array(const std::string& argument, const std::string& path, const npy::Array& a);
 // The same for a matrix, streamed to the file in blocks of rows (no C-order copy in memory).

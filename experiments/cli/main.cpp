@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -98,6 +99,10 @@ int main(int argc, char** argv) {
     std::cerr << prefix << "error: " << one_line(e.what()) << '\n';
     return kExitUsage;
   } catch (const rcnav::IoError& e) {
+    std::cerr << prefix << "error: " << one_line(e.what()) << '\n';
+    return kExitUsage;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder or file the user named cannot be made or read (no permission, read-only, full).
     std::cerr << prefix << "error: " << one_line(e.what()) << '\n';
     return kExitUsage;
   } catch (const rcnav::NumericalError& e) {

@@ -30,8 +30,24 @@ constexpr char kMagic[] = "\x93NUMPY";
 constexpr std::size_t kMagicSize = 6;
 constexpr std::size_t kAlignment = 64;  // numpy pads headers so data starts 64-byte aligned
 
+// Messages are one line whatever the file holds: control and non-ASCII bytes become \xNN.
+std::string printable(const std::string& text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned char c : text) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
+
 [[noreturn]] void fail(const std::string& name, const std::string& reason) {
-  throw InvalidArgument(name + ": " + reason);
+  throw InvalidArgument(name + ": " + printable(reason));
 }
 
 // --- A tiny parser for the Python literal dict of the header -----------------------------
@@ -76,7 +92,9 @@ class HeaderParser {
   std::size_t pos_ = 0;
 
   [[noreturn]] void bad(const std::string& what) const {
-    fail(name_, "malformed .npy header (" + what + "): " + std::string(s_));
+    // At most 80 bytes of the header: enough to see the fault, never a screenful of binary.
+    const std::string shown(s_.substr(0, 80));
+    fail(name_, "malformed .npy header (" + what + "): " + shown + (s_.size() > 80 ? "..." : ""));
   }
   char peek() const { return pos_ < s_.size() ? s_[pos_] : '\0'; }
   void skip_space() {

@@ -1,7 +1,10 @@
 // TOML map files -> MapSpec, with messages naming the file, the line and the key.
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -17,13 +20,30 @@
 namespace rcnav::sims {
 namespace {
 
+// Caps that refuse a map before anything is allocated or looped over (docs/sims.md): rcnav's
+// largest maps are a few thousand units across, a grid of 10^7 cells takes 80 MB, and a
+// mover's polygon approximates a circle.
+constexpr double kMaxMapNumber = 1e7;
+constexpr double kMaxGridCells = 1e7;
+constexpr int kMaxMoverSides = 1000;
+
+// Messages are one line whatever the input holds: control bytes become \xNN.
+std::string printable(std::string_view text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
+    else out += static_cast<char>(c);
+  }
+  return out;
+}
+
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const toml::node* where, const std::string& what) const {
     const int line = where ? static_cast<int>(where->source().begin.line) : 0;
-    throw InvalidArgument(fmt::format("{}:{}: {}", source_, line, what));
+    throw InvalidArgument(fmt::format("{}:{}: {}", source_, line, printable(what)));
   }
   static int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
@@ -47,7 +67,23 @@ class Reader {
       return fallback;
     }
     if (!n->is_number()) fail(n, fmt::format("key '{}' in {} must be a number", key, where));
-    return *n->value<double>();
+    return real(*n, key, where);
+  }
+  // A number of the map as a double: integers beyond 2^53 (no exact double) and values that are
+  // not finite or larger than kMaxMapNumber in magnitude are refused, naming the key.
+  double real(const toml::node& n, std::string_view key, std::string_view where) const {
+    double v = 0;
+    if (const auto i = n.as_integer()) {
+      if (i->get() > (std::int64_t{1} << 53) || i->get() < -(std::int64_t{1} << 53))
+        fail(&n, fmt::format("key '{}' in {}: integer {} is too large (above 2^53)", key, where, i->get()));
+      v = static_cast<double>(i->get());
+    } else {
+      v = n.as_floating_point()->get();
+    }
+    if (!std::isfinite(v) || std::abs(v) > kMaxMapNumber)
+      fail(&n, fmt::format("key '{}' in {} must be a finite number of magnitude <= {:g}, got {}", key, where,
+                           kMaxMapNumber, v));
+    return v;
   }
   int integer(const toml::table& tbl, std::string_view key, std::string_view where, int fallback, bool required = false) const {
     const toml::node* n = tbl.get(key);
@@ -56,7 +92,10 @@ class Reader {
       return fallback;
     }
     if (!n->is_integer()) fail(n, fmt::format("key '{}' in {} must be an integer", key, where));
-    return static_cast<int>(*n->value<std::int64_t>());
+    const std::int64_t v = n->as_integer()->get();
+    if (v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
+      fail(n, fmt::format("key '{}' in {}: integer {} is out of range", key, where, v));
+    return static_cast<int>(v);
   }
   bool boolean(const toml::table& tbl, std::string_view key, std::string_view where, bool fallback) const {
     const toml::node* n = tbl.get(key);
@@ -77,7 +116,7 @@ class Reader {
     std::vector<double> out;
     for (const toml::node& e : *a) {
       if (!e.is_number()) fail(&e, fmt::format("key '{}' in {} must hold numbers", key, where));
-      out.push_back(*e.value<double>());
+      out.push_back(real(e, key, where));
     }
     return out;
   }
@@ -169,6 +208,10 @@ MapSpec read_map(const toml::table& root, const Reader& r) {
   if (!(m.width > 0 && m.height > 0)) r.fail(size, fmt::format("key 'size' in [map] must be positive, got [{}, {}]", m.width, m.height));
   m.grid_cell = r.number(*head, "grid_cell", "[map]", 0.0);
   if (m.grid_cell < 0) r.fail(head->get("grid_cell"), fmt::format("key 'grid_cell' in [map] must be >= 0, got {}", m.grid_cell));
+  if (m.grid_cell > 0 && (m.width / m.grid_cell) * (m.height / m.grid_cell) > kMaxGridCells)
+    r.fail(head->get("grid_cell"),
+           fmt::format("key 'grid_cell' in [map]: {} makes {:.3g} cells of the {} x {} map, more than {:g}",
+                       m.grid_cell, (m.width / m.grid_cell) * (m.height / m.grid_cell), m.width, m.height, kMaxGridCells));
 
   if (const toml::table* st = root.get_as<toml::table>("start")) {
     r.check_keys(*st, "[start]", {"at", "heading_deg"});
@@ -244,7 +287,8 @@ MapSpec read_map(const toml::table& root, const Reader& r) {
     if (!(s.radius > 0)) r.fail(t.get("radius"), fmt::format("key 'radius' in [[mover]] must be > 0, got {}", s.radius));
     if (!(s.speed >= 0)) r.fail(t.get("speed"), fmt::format("key 'speed' in [[mover]] must be >= 0, got {}", s.speed));
     if (!(s.turn_std_deg >= 0)) r.fail(t.get("turn_std_deg"), fmt::format("key 'turn_std_deg' in [[mover]] must be >= 0, got {}", s.turn_std_deg));
-    if (s.sides < 3) r.fail(t.get("sides"), fmt::format("key 'sides' in [[mover]] must be >= 3, got {}", s.sides));
+    if (s.sides < 3 || s.sides > kMaxMoverSides)
+      r.fail(t.get("sides"), fmt::format("key 'sides' in [[mover]] must be in [3, {}], got {}", kMaxMoverSides, s.sides));
     m.movers.push_back(s);
   });
   for_each_table(r, root, "location", [&](const toml::table& t) {
@@ -297,7 +341,7 @@ MapSpec parse_map(std::string_view toml_text, std::string_view source) {
   try {
     root = toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
-    throw InvalidArgument(fmt::format("{}:{}: malformed TOML: {}", source, e.source().begin.line, e.description()));
+    throw InvalidArgument(fmt::format("{}:{}: malformed TOML: {}", source, e.source().begin.line, printable(e.description())));
   }
   return read_map(root, reader);
 }

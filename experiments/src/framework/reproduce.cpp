@@ -66,6 +66,17 @@ std::vector<RunSummary> reproduce(const ReproduceOptions& options) {
   if (chosen.empty())
     throw InvalidArgument(fmt::format("--only {}: selects no implemented experiment (see `rcnav list`)",
                                       fmt::join(options.only, ",")));
+  // Every config is built and checked before anything runs or is written.
+  for (const auto& e : chosen) {
+    try {
+      (void)make_config(*e, options.run.protocol, options.run.overrides);
+    } catch (const InvalidArgument& ex) {
+      throw InvalidArgument(fmt::format("{}: {}", e->id(), ex.what()));
+    }
+  }
+  if (options.run.reservoirs < 0)
+    throw InvalidArgument(fmt::format("--reservoirs {}: must be positive", options.run.reservoirs));
+  OutputFolder folder(options.run.out_dir);  // one writer per report folder
   const auto start = std::chrono::steady_clock::now();
   std::vector<RunSummary> runs;
   std::string csv = csv_header() + "\n";
@@ -75,6 +86,7 @@ std::vector<RunSummary> reproduce(const ReproduceOptions& options) {
     run.out_dir = options.run.out_dir / e->id();
     if (!run.quiet) fmt::print(stderr, "== {} ({})\n", e->id(), e->measures());
     runs.push_back(run_experiment(*e, run));
+    folder.keep();  // an interrupted run keeps what finished
     if (!run.quiet)
       fmt::print(stderr, "   done in {:.1f} s, peak {:.0f} MB\n", runs.back().wall_seconds, runs.back().peak_rss_mb);
     for (const auto& r : runs.back().result.rows) csv += to_csv_line(r) + "\n";

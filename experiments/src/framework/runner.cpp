@@ -1,12 +1,21 @@
 #include "rcnav/experiments/runner.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstring>
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "rcnav/engine/reservoir_spec.hpp"
 #include "rcnav/kernels/atomic_file.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
@@ -26,19 +35,112 @@ void reset_peak_rss() {
   if (clear) clear << "5";  // resets VmHWM to the current RSS (Linux >= 4.0)
 }
 
+namespace {
+
+void require_finite_numbers(const toml::node& node, const std::string& key) {
+  if (const auto* t = node.as_table()) {
+    for (const auto& [k, v] : *t) require_finite_numbers(v, key.empty() ? std::string(k.str()) : key + "." + std::string(k.str()));
+  } else if (const auto* a = node.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i) require_finite_numbers(*a->get(i), fmt::format("{}[{}]", key, i));
+  } else if (const auto* f = node.as_floating_point()) {
+    if (!std::isfinite(f->get())) throw InvalidArgument(fmt::format("{}: {} is not a finite number", key, f->get()));
+  }
+}
+
+}  // namespace
+
+void check_config(const Config& config) {
+  require_finite_numbers(config.table(), "");
+  const auto* reservoir = config.table().get_as<toml::table>("reservoir");
+  if (reservoir == nullptr) return;
+  // The keys that are spec fields, as the chapters read them; other keys are the chapter's own
+  // (and a value a field cannot take is left for the chapter to name).
+  const auto& fields = engine::spec_field_names();
+  engine::ReservoirSpec spec;
+  for (const auto& [key, value] : *reservoir) {
+    if (std::find(fields.begin(), fields.end(), key.str()) == fields.end()) continue;
+    std::string text;
+    if (const auto* s = value.as_string()) {
+      text = s->get();
+    } else {
+      std::ostringstream os;
+      value.visit([&](auto&& v) { os << v; });
+      text = os.str();
+    }
+    try {
+      engine::set_field(spec, key.str(), text);
+    } catch (const InvalidArgument&) {
+      continue;
+    }
+  }
+  try {
+    spec.validate();
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(fmt::format("[reservoir] {}", e.what()));
+  }
+}
+
 Config make_config(const Experiment& experiment, Protocol protocol,
                    const std::vector<std::string>& overrides) {
   Config config = Config::parse(experiment.default_config(), experiment.id() + ".toml");
   config.apply_protocol(protocol);
   for (const auto& o : overrides) config.set(o);
+  check_config(config);
   return config;
+}
+
+OutputFolder::OutputFolder(const std::filesystem::path& dir, std::string argument) : dir_(dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(dir, ec);
+  if (fs::exists(status) && !fs::is_directory(status))
+    throw IoError(fmt::format("{} {}: is a file, not a folder", argument, dir.string()));
+  // The outermost folder this call creates, removed again if the command fails.
+  fs::path top;
+  for (fs::path p = dir; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    top = p;
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw IoError(fmt::format("{} {}: cannot create the folder ({})", argument, dir.string(),
+                              ec ? ec.message() : "not a folder"));
+  created_ = !top.empty();
+  const auto lock_path = dir / ".rcnav.lock";
+  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    const int err = errno;
+    if (created_) fs::remove_all(top, ec);
+    throw IoError(fmt::format("{} {}: cannot write in the folder ({})", argument, dir.string(), std::strerror(err)));
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {};
+    const auto n = ::pread(fd_, pid, sizeof pid - 1, 0);
+    std::string holder(pid, n > 0 ? static_cast<std::size_t>(n) : 0);
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    throw InvalidArgument(fmt::format("{} {}: another rcnav process{} is writing this folder; wait for it or use another {}",
+                                      argument, dir.string(), holder.empty() ? "" : " (pid " + holder + ")", argument));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) == 0) (void)!::pwrite(fd_, pid.data(), pid.size(), 0);
+  top_ = top;
+}
+
+OutputFolder::~OutputFolder() {
+  if (!keep_ && created_) {
+    std::error_code ec;
+    std::filesystem::remove_all(top_, ec);
+  }
+  if (fd_ >= 0) ::close(fd_);
 }
 
 RunSummary run_experiment(const Experiment& experiment, const RunOptions& options) {
   if (options.reservoirs < 0)
     throw InvalidArgument(fmt::format("--reservoirs {}: must be positive", options.reservoirs));
   const Config config = make_config(experiment, options.protocol, options.overrides);
-  std::filesystem::create_directories(options.out_dir);
+  OutputFolder folder(options.out_dir);
 
   RunSummary summary;
   summary.id = experiment.id();
@@ -81,6 +183,7 @@ RunSummary run_experiment(const Experiment& experiment, const RunOptions& option
   }
   for (const auto& f : summary.result.figures) md += fmt::format("\n![{}]({})\n", f.caption, f.file);
   write_file_atomically(options.out_dir / "table.md", md);
+  folder.keep();
   return summary;
 }
 

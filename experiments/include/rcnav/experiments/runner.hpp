@@ -30,7 +30,36 @@ struct RunSummary {
 Config make_config(const Experiment& experiment, Protocol protocol,
                    const std::vector<std::string>& overrides);
 
-// Runs one experiment into options.out_dir (created) and writes its files.
+// Range checks of a built config that need no work: every number finite, and the
+// [reservoir] table (its keys that are ReservoirSpec fields) a valid spec. InvalidArgument
+// naming the key. make_config() calls it, so run, sweep and reproduce refuse a bad value
+// before any output is written.
+void check_config(const Config& config);
+
+// An output folder owned by one writer. The constructor creates `dir` if missing and takes an
+// advisory lock (flock) on `dir/.rcnav.lock`; a second process asking for the same folder gets
+// InvalidArgument "<argument> <dir>: another rcnav process (pid N) is writing this folder". The
+// kernel drops the lock when the process exits or is killed, so a stale lock file never blocks.
+// A folder this object created is removed again by the destructor unless keep() was called,
+// so a failed command leaves nothing behind. Folder errors (a file in the way, no permission,
+// /proc) -> IoError naming the argument and the path.
+class OutputFolder {
+ public:
+  explicit OutputFolder(const std::filesystem::path& dir, std::string argument = "--out");
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  void keep() noexcept { keep_ = true; }
+  bool created() const noexcept { return created_; }
+
+ private:
+  std::filesystem::path dir_, top_;
+  int fd_ = -1;
+  bool created_ = false, keep_ = false;
+};
+
+// Runs one experiment into options.out_dir (created and locked, see OutputFolder; removed again
+// if the run fails and the folder was new) and writes its files.
 RunSummary run_experiment(const Experiment& experiment, const RunOptions& options);
 
 // Peak resident set size of this process in MB (VmHWM), and a reset of that peak so the next

@@ -44,15 +44,32 @@ std::vector<std::vector<std::string>> grid_points(const std::vector<GridAxis>& g
 
 // Runs the sweep; points already in <out_dir>/points.jsonl are skipped. Returns the number of
 // points finished by this call. Writes <out_dir>/table.csv (all finished points) at the end.
+// Every point's config is built and checked first (check_config), so a bad grid value or a
+// repeated --grid key fails before any output. The folder is locked (OutputFolder). A point
+// that fails at run time does not stop the others: it is recorded in points.jsonl as
+// {"point", "overrides", "failed": true, "exit", "error"}, retried by the next run, and the
+// call throws at the end (the lowest failed point's error, with its exit code's type).
 std::size_t run_sweep(const Experiment& experiment, const SweepOptions& options);
 
-// Reads finished points of a JSONL file (a torn last line is ignored).
+// Reads the records of a JSONL file (a missing file has none). A torn line (a prefix of a
+// record, left by a kill mid-write) is skipped; any other line that is not a point record
+// (bad JSON, binary bytes, wrong schema) -> InvalidArgument "<file>:<line>: ...".
 std::vector<nlohmann::json> read_points(const std::filesystem::path& jsonl);
+// True for the record of a point that failed (it has no rows; a resumed sweep retries it).
+bool point_failed(const nlohmann::json& record);
 
-// Merges shard folders (each with points.jsonl) into out_dir/points.jsonl and table.csv,
-// ordered by point index; duplicate points must agree, else InvalidArgument.
-std::size_t merge_sweeps(const std::vector<std::filesystem::path>& shard_dirs,
-                         const std::filesystem::path& out_dir);
+struct MergeSummary {
+  std::size_t points = 0;    // finished points merged
+  std::size_t expected = 0;  // points of the grid (from sweep.json)
+  bool operator==(std::size_t n) const noexcept { return points == n; }
+};
+
+// Merges shard folders (each with sweep.json and points.jsonl) into out_dir/sweep.json,
+// points.jsonl and table.csv, ordered by point index; duplicate points must agree, else
+// InvalidArgument. Points of the grid that no shard finished -> InvalidArgument listing them,
+// unless allow_partial. out_dir is locked and written only when the merge succeeded.
+MergeSummary merge_sweeps(const std::vector<std::filesystem::path>& shard_dirs,
+                          const std::filesystem::path& out_dir, bool allow_partial = false);
 
 // CSV of sweep points: point,<grid keys...>,metric,unit,thesis,rcnav_mean,rcnav_std,n,diff
 std::string sweep_table_csv(const std::vector<nlohmann::json>& points);
