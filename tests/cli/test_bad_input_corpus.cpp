@@ -212,16 +212,17 @@ TEST_CASE("a sweep whose point fails at run time finishes the healthy point, rec
           "[cli][sweep]") {
   TempDir dir;
   const std::string out = dir / "sweep";
-  // downsample 1000000 passes the spec's checks and fails inside the experiment (no data left
-  // for the folds); point 0 is healthy. Two threads: the points run side by side.
+  // warmup 297 passes the up-front checks (3 of the 300 rows at the reservoir rate remain) and
+  // fails inside the experiment (7 folds need 7 rows); point 0 is healthy. Two threads: the
+  // points run side by side.
   const std::string command = "--threads 2 sweep ch4.event.sinar --set data.steps=6000 --set reservoir.size=20 --quiet "
-                              "--grid reservoir.downsample=1,1000000 --parallel 2 --out " + out;
+                              "--grid reservoir.warmup=50,297 --parallel 2 --out " + out;
   Result r = run_rcnav(dir, command);
   INFO(r.err);
   REQUIRE(r.code == 2);
   CHECK(line_count(r.err) == 1);
   CHECK(contains(r.err, "1 of 2 points failed"));
-  CHECK(contains(r.err, "point 1 (reservoir.downsample=1000000)"));
+  CHECK(contains(r.err, "point 1 (reservoir.warmup=297)"));
   std::string log = read_text(fs::path(out) / "points.jsonl");
   CHECK(line_count(log) == 2);
   CHECK(contains(log, R"("failed":true)"));
@@ -229,7 +230,7 @@ TEST_CASE("a sweep whose point fails at run time finishes the healthy point, rec
   CHECK(!fs::exists(fs::path(out) / "points" / "1"));  // the failed point's folder is gone
   CHECK(fs::exists(fs::path(out) / "points" / "0" / "results.json"));
   const std::string table = read_text(fs::path(out) / "table.csv");
-  CHECK(contains(table, "\n0,1,"));
+  CHECK(contains(table, "\n0,50,"));
   CHECK(!contains(table, "\n1,"));
   // Resume: only the failed point runs again (and fails again); the finished one stays.
   r = run_rcnav(dir, command);

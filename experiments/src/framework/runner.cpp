@@ -78,6 +78,16 @@ void check_config(const Config& config) {
   } catch (const InvalidArgument& e) {
     throw InvalidArgument(fmt::format("[reservoir] {}", e.what()));
   }
+  // Data that downsampling and the warm-up leave empty: named here, not later by the folds.
+  const auto* steps = config.table().at_path("data.steps").as_integer();
+  if (steps != nullptr && reservoir->contains("downsample") && reservoir->contains("warmup")) {
+    const std::int64_t rows = steps->get() / std::max<std::int64_t>(1, spec.downsample);
+    if (rows <= spec.warmup)
+      throw InvalidArgument(fmt::format(
+          "reservoir.downsample={} and reservoir.warmup={}: data.steps = {} leaves {} rows at the reservoir rate, "
+          "none after the warm-up",
+          spec.downsample, spec.warmup, steps->get(), rows));
+  }
 }
 
 Config make_config(const Experiment& experiment, Protocol protocol,
