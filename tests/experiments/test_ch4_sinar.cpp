@@ -13,6 +13,7 @@
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
+#include "ch4/kidnap_recovery.hpp"
 #include "common/sinar_recording.hpp"
 #include "experiment_runs.hpp"
 #include "ring_world.hpp"
@@ -227,4 +228,26 @@ TEST_CASE("bad chapter 4 configs fail with clear errors", "[ch4]") {
   REQUIRE_THROWS_WITH(run_tiny("ch4.kidnap.S6", {"kidnap.at=[5]", "kidnap.to=[3,4]"}), Catch::Contains("kidnap.at"));
   REQUIRE_THROWS_WITH(run_tiny("ch4.pose.S5", {"reservoir.feedback=false"}), Catch::Contains("feedback"));
   REQUIRE_THROWS(run_tiny("ch4.event.sinar", {"world.map=\"/nonexistent/map.toml\""}));
+}
+
+TEST_CASE("kidnap recovery: steps and locations passed, none when correct from the kidnap on", "[ch4][kidnap]") {
+  using rcnav::experiments::ch4::locations_passed;
+  using rcnav::experiments::ch4::recovery;
+  //                            t: 0  1  2  3  4  5  6  7  8  9
+  const std::vector<int> truth{5, 5, 5, 6, 6, 7, 7, 7, 7, 7};
+  const std::vector<int> late{1, 1, 1, 1, 1, 1, 7, 7, 7, 7};    // correct from t = 6
+  const auto r = recovery(truth, late, 1, 10, 3);
+  CHECK(r.steps == 5);  // kidnap at 1, first of 3 correct steps at 6
+  CHECK(r.end == 6);
+  CHECK(r.passed == std::vector<int>{5, 6, 7});
+  CHECK(locations_passed(r) == 2);
+  // Correct from the kidnap on: nothing passed (the bug: an empty list gave size - 1 = -1).
+  const auto at_once = recovery(truth, truth, 5, 10, 3);
+  CHECK(at_once.steps == 0);
+  CHECK(at_once.passed.empty());
+  CHECK(locations_passed(at_once) == 0);
+  // Never confirmed: steps -1, the passed list covers the window.
+  const auto never = recovery(truth, late, 1, 8, 3);
+  CHECK(never.steps == -1);
+  CHECK(never.end == 8);
 }

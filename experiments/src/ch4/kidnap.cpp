@@ -12,6 +12,7 @@
 #include "rcnav/experiments/registry.hpp"
 #include "common/figures.hpp"
 #include "common/sinar_recording.hpp"
+#include "ch4/kidnap_recovery.hpp"
 #include "rcnav/engine/classification.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/experiments/configs.hpp"
@@ -20,36 +21,6 @@
 
 namespace rcnav::experiments::ch4 {
 namespace {
-
-struct Recovery {
-  long steps = -1;                 // steps from the kidnap to the first confirmed correct prediction; -1 = never
-  std::vector<int> passed;         // true locations passed before it (run-length compressed)
-  std::vector<int> predicted;      // predicted locations meanwhile (run-length compressed)
-  long end = 0;                    // step of recovery (or of the window end)
-};
-
-std::vector<int> compress(const std::vector<int>& v, long begin, long end) {
-  std::vector<int> out;
-  for (long t = begin; t < end; ++t)
-    if (out.empty() || out.back() != v[static_cast<std::size_t>(t)]) out.push_back(v[static_cast<std::size_t>(t)]);
-  return out;
-}
-
-Recovery recovery(const std::vector<int>& truth, const std::vector<int>& pred, long from, long until, long confirm) {
-  Recovery r;
-  long run = 0;
-  for (long t = from; t < until; ++t) {
-    run = pred[static_cast<std::size_t>(t)] == truth[static_cast<std::size_t>(t)] ? run + 1 : 0;
-    if (run >= confirm) {
-      r.steps = t - confirm + 1 - from;
-      break;
-    }
-  }
-  r.end = r.steps >= 0 ? from + r.steps : until;
-  r.passed = compress(truth, from, r.end);
-  r.predicted = compress(pred, from, r.end);
-  return r;
-}
 
 class KidnapS6 final : public CatalogueExperiment {
  public:
@@ -134,7 +105,7 @@ class KidnapS6 final : public CatalogueExperiment {
       for (const auto& r : rec) {
         recovered.push_back(r[i].steps >= 0 ? 100.0 : 0.0);
         if (r[i].steps >= 0) steps.push_back(static_cast<double>(r[i].steps));
-        if (r[i].steps >= 0) passed.push_back(static_cast<double>(r[i].passed.size()) - 1.0);
+        if (r[i].steps >= 0) passed.push_back(static_cast<double>(locations_passed(r[i])));
       }
       const std::string tag = fmt::format("kidnap {} ({} -> {} at step {})", i + 1, from[i], to[i], at[i]);
       res.rows.push_back(make_row(id(), tag + ": runs recovered", "%", make_statistic(recovered), cfg, ""));
