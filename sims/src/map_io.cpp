@@ -20,7 +20,7 @@
 namespace rcnav::sims {
 namespace {
 
-// Caps that refuse a map before anything is allocated or looped over (docs/sims.md): rcnav's
+// Caps that refuse a map before anything is allocated or looped over (docs/cli.md): rcnav's
 // largest maps are a few thousand units across, a grid of 10^7 cells takes 80 MB, and a
 // mover's polygon approximates a circle.
 constexpr double kMaxMapNumber = 1e7;
