@@ -34,6 +34,7 @@ void info(const InfoArgs& a) {
       throw ArgumentError("--W", a.W, e.what());
     }
     if (W.rows() != W.cols()) throw ArgumentError("--W", a.W, fmt::format("must be square, got {} x {}", W.rows(), W.cols()));
+    if (W.rows() == 0) throw ArgumentError("--W", a.W, "is empty, 0 x 0");
     W.prune(0.0);
     for (Index k = 0; k < W.outerSize(); ++k)
       for (Eigen::SparseMatrix<double>::InnerIterator it(W, k); it; ++it)
@@ -45,6 +46,7 @@ void info(const InfoArgs& a) {
     const npy::Array arr = load_array("--W", a.W);
     const MatrixXd W = matrix_argument("--W", a.W, arr);
     if (W.rows() != W.cols()) throw ArgumentError("--W", a.W, "must be square, got shape " + shape_of(arr));
+    if (W.rows() == 0) throw ArgumentError("--W", a.W, "is empty, shape " + shape_of(arr));
     n = W.rows();
     nonzeros = (W.array() != 0.0).count();
     rho = kernels::spectral_radius(W);

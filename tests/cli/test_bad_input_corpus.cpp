@@ -3,6 +3,7 @@
 // in a fresh folder holding the fixture files; a failing command must leave that folder exactly
 // as it was (no partial or stray output, a pre-existing output file unchanged).
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -262,4 +263,38 @@ TEST_CASE("a new write removes the temporary files of a killed writer, never tho
   CHECK(!fs::exists(dead));
   CHECK(fs::exists(live));
   CHECK(load(dir / "x.npy").rows() == 3);
+}
+
+TEST_CASE("the lock of a killed holder is released: the next writer goes through", "[cli][lock]") {
+  TempDir dir;
+  const fs::path out = dir.path / "out";
+  fs::create_directories(out);
+  fs::create_directories(dir.path / "shard");
+  std::ofstream(dir.path / "shard" / "sweep.json") << R"({"experiment": "x", "grid": [{"key": "a", "values": ["1"]}]})";
+  std::ofstream(dir.path / "shard" / "points.jsonl") << R"({"point": 0, "overrides": ["a=1"], "rows": []})" << "\n";
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  const pid_t holder = ::fork();
+  REQUIRE(holder >= 0);
+  if (holder == 0) {  // a writer that holds the lock until it is killed
+    const int fd = ::open((out / ".rcnav.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    if (fd < 0 || ::flock(fd, LOCK_EX) != 0) ::_exit(1);
+    (void)!::write(ready[1], "x", 1);
+    for (;;) ::pause();
+  }
+  char c = 0;
+  REQUIRE(::read(ready[0], &c, 1) == 1);
+  const std::string merge = "merge " + (dir / "shard") + " --out " + out.string();
+  Result r = run_rcnav(dir, merge);
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "another rcnav process"));
+  ::kill(holder, SIGKILL);
+  int status = 0;
+  REQUIRE(::waitpid(holder, &status, 0) == holder);
+  REQUIRE(WIFSIGNALED(status));
+  r = run_rcnav(dir, merge);
+  CHECK(r.code == 0);
+  CHECK(fs::exists(out / "table.csv"));
+  ::close(ready[0]);
+  ::close(ready[1]);
 }
