@@ -6,11 +6,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -126,8 +126,8 @@ OutputFolder::OutputFolder(const std::filesystem::path& dir, std::string argumen
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     char pid[32] = {};
     const auto n = ::pread(fd_, pid, sizeof pid - 1, 0);
-    std::string holder(pid, n > 0 ? static_cast<std::size_t>(n) : 0);
-    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    std::string holder;  // the digits the holder wrote (the file is anyone's to scribble on)
+    for (ssize_t i = 0; i < n && pid[i] >= '0' && pid[i] <= '9'; ++i) holder += pid[i];
     ::close(fd_);
     fd_ = -1;
     throw InvalidArgument(fmt::format("{} {}: another rcnav process{} is writing this folder; wait for it or use another {}",
