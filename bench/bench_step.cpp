@@ -127,7 +127,7 @@ void BM_Harvest(benchmark::State& state) {
   std::vector<MatrixX<T>> inputs;
   for (std::size_t b = 0; b < B; ++b) inputs.push_back(random_matrix(steps, kInputs, 1.0, 10 + b).cast<T>());
   std::vector<MatrixX<T>> states(B);
-  HarvestOptions options;
+  HarvestNoise options;
   options.noise_std = state.range(2) ? 0.001 : 0.0;
   for (auto _ : state) {
     harvest<T>(op, inputs, {}, states, options);

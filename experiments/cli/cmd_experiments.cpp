@@ -23,7 +23,7 @@ struct ProtocolFlags {
   }
 };
 
-void add_run_flags(CLI::App* cmd, RunOptions& run, ProtocolFlags& p, std::string& out) {
+void add_run_flags(CLI::App* cmd, ExperimentRunOptions& run, ProtocolFlags& p, std::string& out) {
   cmd->add_flag("--quick", p.quick, "quick protocol: fewer reservoirs, shorter data (default)");
   cmd->add_flag("--full", p.full, "the thesis's protocol");
   cmd->add_option("--set", run.overrides, "override a config parameter: key=value (repeatable)");
@@ -52,7 +52,7 @@ Command add_list(CLI::App& root) {
 Command add_run(CLI::App& root) {
   auto* cmd = root.add_subcommand("run", "run one experiment: results.json, table.md, table.csv, figures");
   auto id = std::make_shared<std::string>();
-  auto run = std::make_shared<RunOptions>();
+  auto run = std::make_shared<ExperimentRunOptions>();
   auto p = std::make_shared<ProtocolFlags>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("id", *id, "experiment ID (see rcnav list)")->required();
@@ -91,7 +91,7 @@ Command add_sweep(CLI::App& root) {
             o->run.protocol = p->protocol();
             o->shard = Shard::parse(*shard);
             o->grid.clear();
-            for (const auto& g : *grid) o->grid.push_back(GridAxis::parse(g));
+            for (const auto& g : *grid) o->grid.push_back(SweepAxis::parse(g));
             o->run.out_dir = out->empty() ? std::filesystem::path("out") / (*id + "-sweep") : std::filesystem::path(*out);
             const auto n = run_sweep(*e, *o);
             std::size_t finished = 0;

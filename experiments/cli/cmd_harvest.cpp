@@ -138,7 +138,7 @@ ReservoirOperator<T> cast_operator(const ReservoirOperator<double>& op) {
 
 template <class T>
 std::vector<MatrixXd> run_harvest(const ReservoirOperator<double>& op_double, const std::vector<MatrixXd>& inputs,
-                                  const std::vector<MatrixXd>& teacher, const kernels::HarvestOptions& options) {
+                                  const std::vector<MatrixXd>& teacher, const kernels::HarvestNoise& options) {
   const ReservoirOperator<T> op = cast_operator<T>(op_double);
   std::vector<MatrixX<T>> u, y, x(inputs.size());
   for (const auto& m : inputs) u.push_back(m.template cast<T>());
@@ -244,7 +244,7 @@ void harvest(const HarvestArgs& a) {
   std::vector<MatrixXd> inputs = given(a.u) ? u.items : std::vector<MatrixXd>(B, MatrixXd(T, 0));
   const bool batched = given(a.u) ? u.batched : given(a.teacher) && y.batched;
 
-  kernels::HarvestOptions options;
+  kernels::HarvestNoise options;
   options.noise_std = std::sqrt(noise_variance);
   options.seed = a.seed;
   const std::vector<MatrixXd> states = use_float ? run_harvest<float>(op, inputs, y.items, options)

@@ -292,7 +292,7 @@ StateNoise<T>::StateNoise(double noise_std, std::uint64_t seed, std::span<const 
 template <class T>
 void harvest(const ReservoirOperator<T>& op, std::span<const MatrixX<T>> inputs,
              std::span<const MatrixX<T>> teacher, std::span<MatrixX<T>> states,
-             const HarvestOptions& options) {
+             const HarvestNoise& options) {
   op.validate();
   if (!(options.noise_std >= 0.0) || !std::isfinite(options.noise_std))
     throw InvalidArgument(message("noise_std: ", options.noise_std, " must be finite and >= 0"));
@@ -400,7 +400,7 @@ template struct ReservoirOperator<double>;
   template class StateNoise<T>;                                                                  \
   template void harvest<T>(const ReservoirOperator<T>&, std::span<const MatrixX<T>>,             \
                            std::span<const MatrixX<T>>, std::span<MatrixX<T>>,                   \
-                           const HarvestOptions&);                                               \
+                           const HarvestNoise&);                                               \
   template void vector_tanh<T>(std::span<T>) noexcept;
 RCNAV_INSTANTIATE_STEP(float)
 RCNAV_INSTANTIATE_STEP(double)

@@ -144,7 +144,7 @@ TEST_CASE("state noise is added only when harvesting for training, reproducibly"
   CHECK(rms < 0.1);
   // The noise stream is the one kernels::harvest draws with the documented seed.
   std::vector<MatrixXd> in{U}, out(1);
-  kernels::HarvestOptions k;
+  kernels::HarvestNoise k;
   k.noise_std = 1e-2;
   k.seed = noise_seed(spec);
   kernels::harvest<double>(esn.op(), in, {}, out, k);

@@ -100,7 +100,7 @@ TEST_CASE("ch6 map results repeat exactly, with 1 or 2 threads", "[ch6]") {
   }
   // Another seed gives another run (the check above can fail).
   register_builtin_experiments();
-  RunOptions o;
+  ExperimentRunOptions o;
   o.protocol = Protocol::Full;
   o.overrides = tiny({});
   o.out_dir = fresh_dir("seed");

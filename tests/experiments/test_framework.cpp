@@ -143,7 +143,7 @@ TEST_CASE("a row differs notably beyond the thesis's spread and the chance sprea
 
 TEST_CASE("run_experiment writes results.json, table.csv and table.md", "[runner]") {
   ToyExperiment toy;
-  RunOptions o;
+  ExperimentRunOptions o;
   o.protocol = Protocol::Full;
   o.out_dir = fresh_dir("run");
   o.quiet = true;
@@ -168,12 +168,12 @@ TEST_CASE("run_experiment writes results.json, table.csv and table.md", "[runner
 }
 
 TEST_CASE("grid points are the Cartesian product, last axis fastest", "[sweep]") {
-  auto g = std::vector<GridAxis>{GridAxis::parse("a=1,2"), GridAxis::parse("b=[1,2],[3]")};
+  auto g = std::vector<SweepAxis>{SweepAxis::parse("a=1,2"), SweepAxis::parse("b=[1,2],[3]")};
   REQUIRE(g[1].values == std::vector<std::string>{"[1,2]", "[3]"});
   const auto p = grid_points(g);
   REQUIRE(p.size() == 4);
   REQUIRE(p[1] == std::vector<std::string>{"a=1", "b=[3]"});
-  REQUIRE_THROWS_AS(GridAxis::parse("a="), rcnav::InvalidArgument);
+  REQUIRE_THROWS_AS(SweepAxis::parse("a="), rcnav::InvalidArgument);
   REQUIRE_THROWS_AS(Shard::parse("3/2"), rcnav::InvalidArgument);
   REQUIRE_THROWS_AS(Shard::parse("1/0"), rcnav::InvalidArgument);
 }
@@ -183,7 +183,7 @@ TEST_CASE("a sweep resumed after an interruption equals an uninterrupted one", "
   SweepOptions o;
   o.run.protocol = Protocol::Full;
   o.run.quiet = true;
-  o.grid = {GridAxis::parse("model.scale=1,2,3"), GridAxis::parse("model.size=5,6")};
+  o.grid = {SweepAxis::parse("model.scale=1,2,3"), SweepAxis::parse("model.size=5,6")};
 
   o.run.out_dir = fresh_dir("sweep_full");
   REQUIRE(run_sweep(toy, o) == 6);
@@ -202,7 +202,7 @@ TEST_CASE("a sweep resumed after an interruption equals an uninterrupted one", "
 
   // A different sweep in the same folder is refused.
   auto other = o;
-  other.grid = {GridAxis::parse("model.scale=9")};
+  other.grid = {SweepAxis::parse("model.scale=9")};
   REQUIRE_THROWS_WITH(run_sweep(toy, other), Catch::Contains("different sweep"));
 }
 
@@ -211,7 +211,7 @@ TEST_CASE("shards are disjoint, cover the grid, and merge into the full table", 
   SweepOptions o;
   o.run.protocol = Protocol::Full;
   o.run.quiet = true;
-  o.grid = {GridAxis::parse("model.scale=1,2,3"), GridAxis::parse("model.size=5,6,7")};
+  o.grid = {SweepAxis::parse("model.scale=1,2,3"), SweepAxis::parse("model.size=5,6,7")};
   o.run.out_dir = fresh_dir("shard_full");
   run_sweep(toy, o);
   const auto full = slurp(o.run.out_dir / "table.csv");
@@ -235,7 +235,7 @@ TEST_CASE("sweep results do not depend on the thread count", "[sweep]") {
   SweepOptions o;
   o.run.protocol = Protocol::Full;
   o.run.quiet = true;
-  o.grid = {GridAxis::parse("model.scale=1,2,3,4")};
+  o.grid = {SweepAxis::parse("model.scale=1,2,3,4")};
   rcnav::set_thread_count(1);
   o.run.out_dir = fresh_dir("threads1");
   run_sweep(toy, o);
@@ -277,7 +277,7 @@ TEST_CASE("unknown experiment IDs fail with a suggestion", "[registry]") {
 
 TEST_CASE("the report lists every run with its rows and claim verdicts", "[reproduce]") {
   ToyExperiment toy;
-  RunOptions o;
+  ExperimentRunOptions o;
   o.out_dir = fresh_dir("report");
   o.quiet = true;
   const auto s = run_experiment(toy, o);

@@ -310,7 +310,7 @@ TEST_CASE("harvest with state noise draws one stream per sequence", "[harvest]")
   p.Wfb = MatrixXd(n, 0);
   const auto op = make_operator<double>(p);
   const auto inputs = random_sequences<double>(1, steps, n_i, 3);
-  HarvestOptions options;
+  HarvestNoise options;
   options.noise_std = 0.01;
   options.seed = 1234;
   options.first_sequence = 6;
@@ -340,14 +340,14 @@ TEMPLATE_TEST_CASE("harvest of B sequences equals B separate harvests", "[harves
     const auto op = make_operator<T>(p, storage);
     const auto inputs = random_sequences<T>(B, steps, n_i, 100);
     const auto teacher = random_sequences<T>(B, steps, n_o, 200);
-    HarvestOptions options;
+    HarvestNoise options;
     options.noise_std = 0.001;
     options.seed = 99;
     options.first_sequence = 3;
     std::vector<MatrixX<T>> batch(B);
     harvest<T>(op, inputs, teacher, batch, options);
     for (std::size_t b = 0; b < B; ++b) {
-      HarvestOptions one = options;
+      HarvestNoise one = options;
       one.first_sequence = options.first_sequence + static_cast<Index>(b);
       std::vector<MatrixX<T>> single(1);
       harvest<T>(op, std::span(inputs).subspan(b, 1), std::span(teacher).subspan(b, 1), single, one);
@@ -364,7 +364,7 @@ TEST_CASE("harvest and step do not depend on the thread count", "[harvest][threa
     p.Wfb = MatrixXd(n, 0);
     const auto op = make_operator<double>(p, storage);
     const auto inputs = random_sequences<double>(B, steps, n_i, 10);
-    HarvestOptions options;
+    HarvestNoise options;
     options.noise_std = 0.01;
     std::vector<MatrixXd> s1(B), s2(B), s3(B);
     rcnav::set_thread_count(1);
@@ -395,7 +395,7 @@ TEST_CASE("harvest of one long sequence equals step-by-step calls on any thread 
     const auto op = make_operator<double>(p, storage);
     const auto inputs = random_sequences<double>(1, steps, n_i, 5);
     const auto teacher = random_sequences<double>(1, steps, n_o, 6);
-    HarvestOptions options;
+    HarvestNoise options;
     options.noise_std = 0.001;
     options.seed = 77;
     for (int threads : {1, 2}) {
@@ -487,7 +487,7 @@ TEST_CASE("harvest validates its sequences", "[validate][harvest]") {
   auto bad_teacher = teacher;
   bad_teacher[0] = random_block<double>(5, 2, 3);
   CHECK_THROWS_WITH(harvest<double>(op, inputs, bad_teacher, states), Catch::Contains("teacher[0]"));
-  HarvestOptions negative;
+  HarvestNoise negative;
   negative.noise_std = -1.0;
   CHECK_THROWS_WITH(harvest<double>(op, inputs, teacher, states, negative), Catch::Contains("noise_std"));
   auto bad_op = op;

@@ -23,7 +23,7 @@ inline experiments::RunSummary run_with(const std::string& id, std::vector<std::
                                         const std::filesystem::path& out_dir) {
   experiments::register_builtin_experiments();
   const auto e = experiments::require_experiment(id);
-  experiments::RunOptions o;
+  experiments::ExperimentRunOptions o;
   o.protocol = experiments::Protocol::Full;
   o.overrides = std::move(overrides);
   o.out_dir = out_dir;

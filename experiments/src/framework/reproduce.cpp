@@ -82,7 +82,7 @@ std::vector<RunSummary> reproduce(const ReproduceOptions& options) {
   std::string csv = csv_header() + "\n";
   nlohmann::json report = nlohmann::json::array();
   for (const auto& e : chosen) {
-    RunOptions run = options.run;
+    ExperimentRunOptions run = options.run;
     run.out_dir = options.run.out_dir / e->id();
     if (!run.quiet) fmt::print(stderr, "== {} ({})\n", e->id(), e->measures());
     runs.push_back(run_experiment(*e, run));

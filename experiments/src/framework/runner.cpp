@@ -146,7 +146,7 @@ OutputFolder::~OutputFolder() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-RunSummary run_experiment(const Experiment& experiment, const RunOptions& options) {
+RunSummary run_experiment(const Experiment& experiment, const ExperimentRunOptions& options) {
   if (options.reservoirs < 0)
     throw InvalidArgument(fmt::format("--reservoirs {}: must be positive", options.reservoirs));
   const Config config = make_config(experiment, options.protocol, options.overrides);

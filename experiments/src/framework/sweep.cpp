@@ -21,11 +21,11 @@
 
 namespace rcnav::experiments {
 
-GridAxis GridAxis::parse(std::string_view text) {
+SweepAxis SweepAxis::parse(std::string_view text) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos || eq == 0 || eq + 1 == text.size())
     throw InvalidArgument(fmt::format("--grid {}: expected key=v1,v2,...", text));
-  GridAxis axis;
+  SweepAxis axis;
   axis.key = std::string(text.substr(0, eq));
   std::string current;
   int depth = 0;
@@ -57,7 +57,7 @@ Shard Shard::parse(std::string_view text) {
   return s;
 }
 
-std::vector<std::vector<std::string>> grid_points(const std::vector<GridAxis>& grid) {
+std::vector<std::vector<std::string>> grid_points(const std::vector<SweepAxis>& grid) {
   std::vector<std::vector<std::string>> points{{}};
   for (const auto& axis : grid) {
     std::vector<std::vector<std::string>> next;
@@ -206,7 +206,7 @@ std::size_t run_sweep(const Experiment& experiment, const SweepOptions& options)
       if (options.max_new_points && started.fetch_add(1) >= options.max_new_points) return;
       std::optional<SerialKernelScope> serial;
       if (parallel > 1) serial.emplace();
-      RunOptions run = options.run;
+      ExperimentRunOptions run = options.run;
       run.overrides.insert(run.overrides.end(), points[i].begin(), points[i].end());
       run.seed = derive_seed(options.run.seed, {static_cast<std::uint64_t>(i)});
       run.out_dir = dir / "points" / std::to_string(i);

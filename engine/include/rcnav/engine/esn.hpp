@@ -43,7 +43,7 @@ inline constexpr std::uint64_t StateNoise = 5;
 
 // Seed of the state noise (2.20): training sequence s draws from
 // Rng(derive_seed(noise_seed(spec), {s})), n_r normals per step in unit order, exactly as
-// kernels::harvest with HarvestOptions{sqrt(noise_variance), noise_seed(spec), s}.
+// kernels::harvest with HarvestNoise{sqrt(noise_variance), noise_seed(spec), s}.
 std::uint64_t noise_seed(const ReservoirSpec& spec) noexcept;
 
 // Weights given from elsewhere (e.g. loaded from .npy / .mtx files).

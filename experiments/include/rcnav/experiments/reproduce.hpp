@@ -9,7 +9,7 @@
 namespace rcnav::experiments {
 
 struct ReproduceOptions {
-  RunOptions run;                      // protocol, seed, out_dir (the report folder)
+  ExperimentRunOptions run;                      // protocol, seed, out_dir (the report folder)
   std::vector<std::string> only;       // chapter filters like "ch3" or full IDs; empty = all
 };
 

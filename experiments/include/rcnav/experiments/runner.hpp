@@ -9,7 +9,7 @@
 
 namespace rcnav::experiments {
 
-struct RunOptions {
+struct ExperimentRunOptions {
   Protocol protocol = Protocol::Quick;
   std::vector<std::string> overrides;   // "key=value"
   int reservoirs = 0;                   // 0 = from the config
@@ -60,7 +60,7 @@ class OutputFolder {
 
 // Runs one experiment into options.out_dir (created and locked, see OutputFolder; removed again
 // if the run fails and the folder was new) and writes its files.
-RunSummary run_experiment(const Experiment& experiment, const RunOptions& options);
+RunSummary run_experiment(const Experiment& experiment, const ExperimentRunOptions& options);
 
 // Peak resident set size of this process in MB (VmHWM), and a reset of that peak so the next
 // experiment measures its own (Linux clear_refs; a no-op elsewhere).

@@ -14,11 +14,11 @@
 
 namespace rcnav::experiments {
 
-struct GridAxis {
+struct SweepAxis {
   std::string key;                  // config key, e.g. "reservoir.size"
   std::vector<std::string> values;  // TOML values as text
   // Parses "key=v1,v2,..." (brackets keep commas: "key=[1,2],[3,4]"); InvalidArgument if bad.
-  static GridAxis parse(std::string_view text);
+  static SweepAxis parse(std::string_view text);
 };
 
 struct Shard {
@@ -31,8 +31,8 @@ struct Shard {
 };
 
 struct SweepOptions {
-  RunOptions run;                  // protocol, fixed overrides, seed, out_dir
-  std::vector<GridAxis> grid;
+  ExperimentRunOptions run;                  // protocol, fixed overrides, seed, out_dir
+  std::vector<SweepAxis> grid;
   Shard shard;
   int parallel_points = 0;         // 0 = as many as threads
   // Stop after this many newly finished points (0 = no limit); used by tests of resume.
@@ -40,7 +40,7 @@ struct SweepOptions {
 };
 
 // The grid's points in a fixed order (last axis fastest): each a list of "key=value".
-std::vector<std::vector<std::string>> grid_points(const std::vector<GridAxis>& grid);
+std::vector<std::vector<std::string>> grid_points(const std::vector<SweepAxis>& grid);
 
 // Runs the sweep; points already in <out_dir>/points.jsonl are skipped. Returns the number of
 // points finished by this call. Writes <out_dir>/table.csv (all finished points) at the end.

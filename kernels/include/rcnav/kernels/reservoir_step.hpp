@@ -85,7 +85,7 @@ class StateNoise {
   T scale_ = T(0);
 };
 
-struct HarvestOptions {
+struct HarvestNoise {
   double noise_std = 0.0;   // state noise (2.20), standard deviation; 0 = none
   std::uint64_t seed = 0;   // noise of sequence b comes from Rng(derive_seed(seed, {b}))
   Index first_sequence = 0; // index b of inputs[0] in that rule (for splitting batches)
@@ -100,7 +100,7 @@ struct HarvestOptions {
 template <class T>
 void harvest(const ReservoirOperator<T>& op, std::span<const MatrixX<T>> inputs,
              std::span<const MatrixX<T>> teacher, std::span<MatrixX<T>> states,
-             const HarvestOptions& options = {});
+             const HarvestNoise& options = {});
 
 // values[i] = tanh(values[i]), vectorised (the nonlinearity of reservoir_step). Maximum
 // error measured against a long double reference over [-20, 20]: about 1.2 ulp in double
