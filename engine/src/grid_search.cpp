@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 #include <tbb/task_arena.h>
 
 #include "rcnav/kernels/error.hpp"
@@ -21,12 +23,20 @@ namespace {
 template <class Task>
 void parallel_tasks(Index n, int threads, const Task& task) {
   auto loop = [&] {
-    tbb::parallel_for(tbb::blocked_range<Index>(0, n, 1), [&](const tbb::blocked_range<Index>& r) {
-      for (Index i = r.begin(); i != r.end(); ++i) {
-        SerialKernelScope serial;
-        task(i);
-      }
-    });
+    // A loop nested in a task whose group is cancelled (a failing sibling sweep point) stops
+    // early without an exception; its unfilled result slots must never be read, so report it.
+    tbb::task_group_context context;
+    tbb::parallel_for(
+        tbb::blocked_range<Index>(0, n, 1),
+        [&](const tbb::blocked_range<Index>& r) {
+          for (Index i = r.begin(); i != r.end(); ++i) {
+            SerialKernelScope serial;
+            task(i);
+          }
+        },
+        context);
+    if (context.is_group_execution_cancelled())
+      throw std::runtime_error("reservoir loop cancelled before every task ran");
   };
   if (threads <= 0) return loop();
   tbb::task_arena arena(threads);
