@@ -28,6 +28,16 @@ Index ReadoutLayout::bias_offset() const noexcept {
   return output_offset() + (parts.output ? n_o : 0);
 }
 
+std::string ReadoutLayout::column_name(Index i) const {
+  if (parts.state && i < n_r) return fmt::format("state {}", i);
+  if (parts.input && i >= input_offset() && i < input_offset() + n_i)
+    return fmt::format("input {}", i - input_offset());
+  if (parts.output && i >= output_offset() && i < output_offset() + n_o)
+    return fmt::format("output feedback {}", i - output_offset());
+  if (parts.bias && i == bias_offset()) return "bias";
+  return fmt::format("column {}", i);
+}
+
 void Readout::linear(const Eigen::Ref<const MatrixXd>& Z, Eigen::Ref<MatrixXd> Y) const {
   Y.noalias() = weights * Z;
 }
@@ -102,7 +112,9 @@ Readout solve_readout(const Esn& esn, const TrainingSums& sums, double lambda,
   ridge.lambda = lambda >= 0.0 ? lambda : esn.spec().ridge;
   ridge.allow_singular = allow_singular;
   if (layout.parts.bias) ridge.unpenalized.push_back(layout.bias_offset());
-  const MatrixXd W = kernels::ridge_solve(sums.gram, ridge);  // features x outputs
+  ridge.column_name = [&layout](Index i) { return layout.column_name(i); };
+  kernels::RidgeReport solved;
+  const MatrixXd W = kernels::ridge_solve(sums.gram, ridge, &solved);  // features x outputs
 
   Readout readout;
   readout.weights = W.transpose();
@@ -114,6 +126,8 @@ Readout solve_readout(const Esn& esn, const TrainingSums& sums, double lambda,
     const auto n = static_cast<double>(sums.gram.samples());
     report->samples = sums.gram.samples();
     report->lambda = ridge.lambda;
+    report->solver = solved.method;
+    report->condition = solved.condition;
     report->train_nmse.resize(esn.outputs());
     for (Index j = 0; j < esn.outputs(); ++j) {
       const auto w = W.col(j);

@@ -1,24 +1,20 @@
 // GramAccumulator (streaming X'X, X'Y, Y'Y), ridge_solve (Cholesky of X'X + lambda P) and
 // ridge_fit. RidgePath lives in detail/ridge_path.cpp, the tiled Gram kernel in
 // detail/ridge_gram_tiles.cpp.
-// GCC 12 warns (-Wmaybe-uninitialized) inside its own AVX-512 intrinsics when Eigen's products are
-// inlined with -march=native: a known false positive in a system header, silenced for the
-// included headers only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "rcnav/kernels/ridge.hpp"
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "detail/eigen_serial_scope.hpp"
 #include "detail/ridge_checks.hpp"
 #include "detail/ridge_gram_tiles.hpp"
 #include "rcnav/kernels/error.hpp"
-#pragma GCC diagnostic pop
 
 namespace rcnav::kernels {
 namespace {
@@ -113,37 +109,145 @@ void RidgeOptions::validate(Index features) const {
   (void)detail::unpenalized_set(unpenalized, features, "RidgeOptions");
 }
 
-MatrixXd ridge_solve(const GramAccumulator& gram, const RidgeOptions& options) {
+const char* to_string(RidgeMethod method) noexcept {
+  switch (method) {
+    case RidgeMethod::Cholesky: return "cholesky";
+    case RidgeMethod::PivotedLdlt: return "pivoted-ldlt";
+    case RidgeMethod::MinimumNorm: return "minimum-norm";
+  }
+  return "?";
+}
+
+namespace {
+
+// First column i (in `columns` order) whose relative pivot d_i / A_ii of the Cholesky of the
+// sub-matrix A(columns, columns) is below kSingularTolerance, or -1 (an index into columns).
+Index first_dependent(const MatrixXd& A, const std::vector<Index>& columns) {
+  const Index u = static_cast<Index>(columns.size());
+  MatrixXd S(u, u);
+  for (Index j = 0; j < u; ++j)
+    for (Index i = 0; i < u; ++i) S(i, j) = A(columns[i], columns[j]);
+  const VectorXd diag = S.diagonal();
+  Index bad = Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(S);
+  for (Index i = 0; i < u && bad < 0; ++i)
+    if (!(S(i, i) * S(i, i) >= kSingularTolerance * diag(i))) bad = i;
+  return bad;
+}
+
+// A factorisation of A seen as the equilibrated As = S^-1 A S^-1, S = diag(sqrt(A_ii)): the
+// interface Eigen's condition estimator asks for (As^-1 v = S A^-1 S v).
+template <class Factor>
+struct Equilibrated {
+  using MatrixType = MatrixXd;
+  using Scalar = double;
+  using RealScalar = double;
+  const Factor& factor;
+  VectorXd s;
+  Index rows() const { return s.size(); }
+  Index cols() const { return s.size(); }
+  VectorXd solve(const VectorXd& v) const {
+    const VectorXd w = factor.solve(VectorXd(v.cwiseProduct(s)));
+    return w.cwiseProduct(s);
+  }
+  const Equilibrated& adjoint() const { return *this; }  // symmetric
+};
+
+// Estimated 1-norm condition number of S^-1 A S^-1 (Hager-Higham, a few solves). Unlike
+// cond(A) it does not grow with mere column scaling, and it governs the accuracy of a
+// Cholesky solve: the relative error of S W is about condition * eps.
+template <class Factor>
+double equilibrated_condition(const MatrixXd& A, const Factor& factor) {
+  const VectorXd s = A.diagonal().cwiseSqrt();
+  double norm = 0.0;
+  for (Index j = 0; j < A.cols(); ++j)
+    norm = std::max(norm, (A.col(j).cwiseAbs().cwiseQuotient(s)).sum() / s(j));
+  const double rcond = Eigen::internal::rcond_estimate_helper(norm, Equilibrated<Factor>{factor, s});
+  return rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
+}
+
+// Below this reciprocal condition number no digit of W is significant: A is singular to
+// working precision.
+constexpr double kRoundingLevel = std::numeric_limits<double>::epsilon();
+
+}  // namespace
+
+MatrixXd ridge_solve(const GramAccumulator& gram, const RidgeOptions& options,
+                     RidgeReport* report) {
   detail::require_solvable(gram, "ridge_solve");
   options.validate(gram.features());
   detail::EigenSerialScope serial;
   const Index n = gram.features();
+  const bool ridge = options.lambda > 0.0;
 
   MatrixXd A = gram.xtx();
   VectorXd penalty = VectorXd::Constant(n, options.lambda);
   for (Index i : options.unpenalized) penalty(i) = 0.0;
   A.diagonal() += penalty;
-  const VectorXd diag = A.diagonal();
 
-  // In-place blocked Cholesky A = L L' (lower triangle). This is the routine behind Eigen::LLT,
-  // called directly because it also returns the column whose pivot failed (or -1).
-  Index bad = Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(A);
-  for (Index i = 0; i < n && bad < 0; ++i)
-    if (!(A(i, i) * A(i, i) >= kSingularTolerance * diag(i))) bad = i;
-  if (bad < 0) {
-    MatrixXd W = gram.xty();
-    detail::cholesky_solve_in_place(A, W);
-    return W;
+  std::string message;  // set when the system counts as singular
+  auto name = [&](Index column) {
+    std::string s = "column " + std::to_string(column);
+    if (options.column_name) s += ", " + options.column_name(column) + ",";
+    return s;
+  };
+  if (ridge && !options.unpenalized.empty()) {
+    // With lambda > 0 only dependent unpenalised columns make A singular.
+    const std::vector<Index> unpen = detail::unpenalized_set(options.unpenalized, n, "ridge_solve");
+    const Index bad = first_dependent(A, unpen);
+    if (bad >= 0)
+      message = detail::singular_message(options.lambda, name(unpen[static_cast<std::size_t>(bad)]));
   }
 
-  const std::string message = detail::singular_message(options.lambda, bad);
+  if (message.empty()) {
+    // Blocked Cholesky A = L L' (Eigen's LLT: the same routine as before lambda > 0 was
+    // always solved, so accepted problems give the same numbers).
+    const Eigen::LLT<MatrixXd, Eigen::Lower> llt(A);
+    Index bad = llt.info() == Eigen::Success ? -1 : n;
+    if (bad < 0 && !ridge) {
+      const MatrixXd& L = llt.matrixLLT();
+      for (Index i = 0; i < n && bad < 0; ++i)
+        if (!(L(i, i) * L(i, i) >= kSingularTolerance * A(i, i))) bad = i;
+    }
+    // lambda > 0: the condition estimate decides whether the factorisation means anything.
+    const double condition =
+        bad < 0 && (ridge || report) ? equilibrated_condition(A, llt) : 0.0;
+    if (bad < 0 && !(ridge && condition * kRoundingLevel >= 1.0)) {
+      MatrixXd W = gram.xty();
+      detail::cholesky_solve_in_place(llt.matrixLLT(), W);
+      if (report) *report = {RidgeMethod::Cholesky, condition, n};
+      return W;
+    }
+    if (ridge) {
+      if (bad >= 0) {
+        // Rounding defeated the Cholesky of a positive definite A: pivoted LDLT'.
+        const Eigen::LDLT<MatrixXd, Eigen::Lower> ldlt(A);
+        if (ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() > 0.0) {
+          const double c = equilibrated_condition(A, ldlt);
+          if (c * kRoundingLevel < 1.0) {
+            MatrixXd W = ldlt.solve(gram.xty());
+            if (report) *report = {RidgeMethod::PivotedLdlt, c, n};
+            return W;
+          }
+        }
+      }
+      message = "X'X + lambda P is numerically singular: lambda = " +
+                detail::format_number(options.lambda) + " is below the rounding level of X'X (about " +
+                detail::format_number(kRoundingLevel * A.diagonal().maxCoeff()) + ")";
+    } else {
+      if (bad == n) {  // where did the Cholesky stop?
+        MatrixXd F = A;
+        bad = Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(F);
+      }
+      message = detail::singular_message(0.0, bad >= 0 ? name(bad) : std::string());
+    }
+  }
+
   if (!options.allow_singular) throw NumericalError(message);
-  MatrixXd S = gram.xtx();
-  S.diagonal() += penalty;
   Index rank = 0;
-  MatrixXd W = detail::min_norm_solve(std::move(S), gram.xty(), rank);
+  MatrixXd W = detail::min_norm_solve(std::move(A), gram.xty(), rank);
   detail::warn_once(message + "; allow_singular: returning the minimum-norm solution (rank " +
                     std::to_string(rank) + " of " + std::to_string(n) + ")");
+  if (report) *report = {RidgeMethod::MinimumNorm, std::numeric_limits<double>::infinity(), rank};
   return W;
 }
 

@@ -2,6 +2,9 @@
 // training errors from the Gram sums, prediction paths.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <string>
+
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/engine/readout.hpp"
@@ -106,6 +109,14 @@ TEST_CASE("readout layouts switch parts of z", "[readout]") {
   CHECK(l.features() == 13);
   CHECK(l.output_offset() == 10);
   CHECK(l.bias_offset() == 12);
+  CHECK(l.column_name(0) == "state 0");
+  CHECK(l.column_name(9) == "state 9");
+  CHECK(l.column_name(10) == "output feedback 0");
+  CHECK(l.column_name(11) == "output feedback 1");
+  CHECK(l.column_name(12) == "bias");
+  ReadoutLayout with_u{{true, true, false, true}, 4, 2, 1};
+  CHECK(with_u.column_name(5) == "input 1");
+  CHECK(with_u.column_name(6) == "bias");
   ReadoutLayout only_x{{true, false, false, false}, 10, 3, 2};
   CHECK(only_x.features() == 10);
   ReservoirSpec s = small_spec();
@@ -125,3 +136,26 @@ TEST_CASE("training errors: shapes, no rows after warm-up", "[readout]") {
   CHECK_FALSE(esn.trained());
   CHECK_THROWS_AS(esn.readout(), InvalidArgument);
 }
+
+TEST_CASE("least squares on a rank-deficient z names the column; any ridge lambda > 0 solves it",
+          "[readout][singular]") {
+  ReservoirSpec s = small_spec();  // ridge 0: least squares
+  Esn esn = Esn::generate(s, 2, 1);
+  MatrixXd U = random_matrix(200, 2, 11);
+  U.col(1).setOnes();  // input 1 is constant: the bias column depends on it
+  const MatrixXd Y = random_matrix(200, 1, 12);
+  try {
+    train(esn, U, Y);
+    FAIL("no exception");
+  } catch (const NumericalError& e) {
+    CHECK(std::string(e.what()).find("column 27, the bias, depends on the ones before it") !=
+          std::string::npos);
+  }
+  s.ridge = 1e-10;  // below the old solver's reach, well-posed: the bias is the unpenalised column
+  esn = Esn::generate(s, 2, 1);
+  const TrainReport report = train(esn, U, Y);
+  CHECK(esn.readout().weights.allFinite());
+  CHECK(report.condition > 1.0);
+  CHECK(std::isfinite(report.condition));
+}
+

@@ -1,10 +1,6 @@
 // Ridge readouts: GramAccumulator, ridge_solve, RidgePath, ridge_fit. Independent truths: QR of
 // the augmented least-squares system, Eigen's own X'X, the pseudo-inverse of a complete
 // orthogonal decomposition, and exact algebraic identities (bias shift, merge = one pass).
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -19,7 +15,6 @@
 #include "rcnav/kernels/ridge.hpp"
 #include "rcnav/kernels/threading.hpp"
 #include "random_data.hpp"
-#pragma GCC diagnostic pop
 
 using namespace rcnav;
 using namespace rcnav::kernels;
@@ -297,4 +292,184 @@ TEST_CASE("bad input throws InvalidArgument and leaves the accumulator unchanged
   REQUIRE_THROWS_AS(GramAccumulator(0, 1), InvalidArgument);
   REQUIRE_THROWS_AS(GramAccumulator(3, -1), InvalidArgument);
   REQUIRE_THROWS_AS(ridge_fit(p.X, p.Y.topRows(30), RidgeOptions{}), InvalidArgument);
+}
+
+namespace {
+
+// The solver before every lambda > 0 was solved: Cholesky, rejected when a relative pivot
+// L_ii^2 / A_ii fell below kSingularTolerance. Returns false where it refused the problem.
+bool old_cholesky_path(const GramAccumulator& g, const RidgeOptions& o, MatrixXd& W) {
+  MatrixXd A = g.xtx();
+  for (Index i = 0; i < A.rows(); ++i) A(i, i) += o.lambda;
+  for (Index i : o.unpenalized) A(i, i) -= o.lambda;
+  const VectorXd diag = A.diagonal();
+  if (Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(A) >= 0) return false;
+  for (Index i = 0; i < A.rows(); ++i)
+    if (!(A(i, i) * A(i, i) >= kSingularTolerance * diag(i))) return false;
+  W = g.xty();
+  A.triangularView<Eigen::Lower>().solveInPlace(W);
+  A.triangularView<Eigen::Lower>().adjoint().solveInPlace(W);
+  return true;
+}
+
+// Mackey-Glass (tau = 17, Euler steps of 0.1, sampled every 1.0) driving a 120-unit leaky
+// (0.3) tanh reservoir, spectral radius about 1.25, input scaling 0.05, a unit bias per neuron:
+// smooth, strongly correlated states whose mean nearly spans the bias column, as in the
+// classic one-step prediction task. X = [x | u | 1], Y = the series one step ahead.
+Problem mackey_glass_problem() {
+  const Index T = 1500, n = 120, warm = 100;
+  std::vector<double> s(static_cast<std::size_t>(171 + 10 * (T + warm + 2)), 1.2);
+  for (std::size_t k = 170; k + 1 < s.size(); ++k) {
+    const double lag = s[k - 170];
+    s[k + 1] = s[k] + 0.1 * (0.2 * lag / (1.0 + std::pow(lag, 10)) - 0.1 * s[k]);
+  }
+  auto series = [&](Index t) { return s[static_cast<std::size_t>(170 + 10 * t)] - 0.9; };
+  const MatrixXd W = rcnav::test::random_matrix(n, n, 5, 1.0) * (1.25 / std::sqrt(double(n)));
+  const VectorXd win = rcnav::test::random_matrix(n, 1, 6, 0.05);
+  const VectorXd b = rcnav::test::random_matrix(n, 1, 7, 1.0);
+  VectorXd x = VectorXd::Zero(n);
+  Problem p;
+  p.X.resize(T, n + 2);
+  p.Y.resize(T, 1);
+  for (Index t = 0; t < T + warm; ++t) {
+    x = 0.7 * x + 0.3 * (W * x + win * series(t) + b).array().tanh().matrix();
+    if (t < warm) continue;
+    p.X.row(t - warm).head(n) = x.transpose();
+    p.X(t - warm, n) = series(t);
+    p.X(t - warm, n + 1) = 1.0;
+    p.Y(t - warm, 0) = series(t + 1);
+  }
+  p.bias = n + 1;
+  return p;
+}
+
+// The ridge cost |X W - Y|^2 + lambda |P W|^2.
+double ridge_cost(const Problem& p, const MatrixXd& W, double lambda) {
+  return (p.X * W - p.Y).squaredNorm() + lambda * W.topRows(p.bias).squaredNorm();
+}
+
+}  // namespace
+
+TEST_CASE("ridge_solve keeps the numbers of the old Cholesky path where it accepted the problem",
+          "[ridge][regression]") {
+  const Problem p = make_problem(400, 30, 2, 121);
+  const GramAccumulator g = gram_of(p.X, p.Y);
+  for (double lambda : {0.0, 1e-6, 1e-2, 5.0}) {
+    for (const std::vector<Index>& unpen : {std::vector<Index>{}, std::vector<Index>{p.bias}}) {
+      RidgeOptions o;
+      o.lambda = lambda;
+      o.unpenalized = unpen;
+      MatrixXd old;
+      REQUIRE(old_cholesky_path(g, o, old));
+      RidgeReport report;
+      const MatrixXd W = ridge_solve(g, o, &report);
+      INFO("lambda " << lambda << ", unpenalised " << unpen.size());
+      REQUIRE(rel_diff(W, old) <= 1e-12);
+      REQUIRE(report.method == RidgeMethod::Cholesky);
+      REQUIRE(report.rank == 30);
+      // The estimate is within a small factor of the exact 1-norm condition number of A
+      // scaled to a unit diagonal.
+      MatrixXd A = g.xtx();
+      for (Index i = 0; i < 30; ++i) A(i, i) += lambda;
+      for (Index i : unpen) A(i, i) -= lambda;
+      const VectorXd inv_s = A.diagonal().cwiseSqrt().cwiseInverse();
+      A = inv_s.asDiagonal() * A * inv_s.asDiagonal();
+      const double exact = A.cwiseAbs().colwise().sum().maxCoeff() *
+                           A.inverse().cwiseAbs().colwise().sum().maxCoeff();
+      REQUIRE(report.condition <= exact * (1 + 1e-9));
+      REQUIRE(report.condition >= exact / 10.0);
+    }
+  }
+}
+
+TEST_CASE("an ill-conditioned Mackey-Glass readout is solved for lambda = 1e-8", "[ridge][illcond]") {
+  const Problem p = mackey_glass_problem();
+  const GramAccumulator g = gram_of(p.X, p.Y);
+  RidgeOptions o;
+  o.lambda = 1e-8;
+  o.unpenalized = {p.bias};
+  MatrixXd old;
+  REQUIRE_FALSE(old_cholesky_path(g, o, old));  // the problem the old relative-pivot test refused
+
+  RidgeReport report;
+  const MatrixXd W = ridge_solve(g, o, &report);
+  INFO("condition estimate " << report.condition);
+  REQUIRE(report.condition > 1e10);
+  REQUIRE(std::isfinite(report.condition));
+  // Reference: QR of the augmented least-squares system [X; sqrt(lambda) P], whose condition
+  // number is the square root of A's. The normal equations lose about condition * eps in W
+  // along the flat directions (1e-4 relative here), which barely move the cost or the fit
+  // (measured: cost 5e-9 relative above the optimum, predictions 5e-8 of |Y| apart). Stated
+  // tolerances: the cost within 1e-6 relative of the reference's, predictions within 1e-6 |Y|.
+  const MatrixXd ref = ridge_by_qr(p.X, p.Y, o.lambda, o.unpenalized);
+  const double cost = ridge_cost(p, W, o.lambda), cost_ref = ridge_cost(p, ref, o.lambda);
+  INFO("cost " << cost << ", reference " << cost_ref);
+  REQUIRE(std::abs(cost - cost_ref) <= 1e-6 * cost_ref);
+  REQUIRE((p.X * W - p.X * ref).norm() <= 1e-6 * p.Y.norm());
+  // Smaller lambdas fit better here (the point of solving them).
+  RidgeOptions big = o;
+  big.lambda = 1e-6;
+  const MatrixXd W6 = ridge_solve(g, big);
+  REQUIRE((p.X * W - p.Y).norm() < (p.X * W6 - p.Y).norm());
+  // RidgePath solves the same lambda.
+  const MatrixXd Wp = RidgePath(g, {p.bias}).solve(o.lambda);
+  REQUIRE(std::abs(ridge_cost(p, Wp, o.lambda) - cost_ref) <= 1e-6 * cost_ref);
+}
+
+TEST_CASE("every lambda > 0 is solved, a lambda below rounding is refused clearly",
+          "[ridge][singular]") {
+  Problem p = make_problem(100, 6, 2, 131);
+  p.X.col(3) = p.X.col(1);  // exactly rank 5
+  const GramAccumulator g = gram_of(p.X, p.Y);
+  for (double lambda : {1e-12, 1e-9, 1e-6}) {
+    RidgeOptions o;
+    o.lambda = lambda;
+    o.unpenalized = {p.bias};
+    RidgeReport report;
+    const MatrixXd W = ridge_solve(g, o, &report);
+    INFO("lambda " << lambda << ", condition " << report.condition);
+    // The duplicated columns share the weight (the ridge solution is unique), up to the
+    // forward error of the normal equations, about condition * eps, which lies exactly along
+    // the difference of the two columns.
+    REQUIRE(std::abs(W(3, 0) - W(1, 0)) <= 1e-15 * report.condition * W.cwiseAbs().maxCoeff());
+    const MatrixXd ref = ridge_by_qr(p.X, p.Y, lambda, o.unpenalized);
+    REQUIRE((p.X * W - p.X * ref).norm() <= 1e-8 * p.Y.norm());
+  }
+  RidgeOptions tiny;
+  tiny.lambda = 1e-300;
+  try {
+    (void)ridge_solve(g, tiny);
+    FAIL("no exception");
+  } catch (const NumericalError& e) {
+    REQUIRE(std::string(e.what()).find("below the rounding level") != std::string::npos);
+  }
+  tiny.allow_singular = true;
+  RidgeReport report;
+  REQUIRE(ridge_solve(g, tiny, &report).allFinite());
+  REQUIRE(report.method == RidgeMethod::MinimumNorm);
+  REQUIRE(report.rank == 5);
+}
+
+TEST_CASE("singular messages name the column through column_name", "[ridge][singular]") {
+  Problem p = make_problem(60, 5, 1, 141);
+  p.X.col(2) = p.X.col(0) + p.X.col(1);
+  const GramAccumulator g = gram_of(p.X, p.Y);
+  RidgeOptions o;
+  o.column_name = [](Index i) { return i == 4 ? std::string("bias") : "state " + std::to_string(i); };
+  try {
+    (void)ridge_solve(g, o);
+    FAIL("no exception");
+  } catch (const NumericalError& e) {
+    REQUIRE(std::string(e.what()) == "X'X is singular (rank deficient); use a ridge lambda > 0 "
+                                     "(column 2, state 2, depends on the ones before it)");
+  }
+  // lambda > 0 with dependent unpenalised columns: still singular, the column named.
+  o.lambda = 0.1;
+  o.unpenalized = {0, 1, 2};
+  try {
+    (void)ridge_solve(g, o);
+    FAIL("no exception");
+  } catch (const NumericalError& e) {
+    REQUIRE(std::string(e.what()).find("column 2, state 2, depends") != std::string::npos);
+  }
 }

@@ -1,9 +1,3 @@
-// GCC 12 warns (-Wmaybe-uninitialized) inside its own AVX-512 intrinsics when Eigen's products are
-// inlined with -march=native: a known false positive in a system header, silenced for the
-// included headers only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "ridge_checks.hpp"
 
 #include <algorithm>
@@ -15,7 +9,6 @@
 #include "eigen_serial_scope.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "ridge_lapack.hpp"
-#pragma GCC diagnostic pop
 
 namespace rcnav::kernels::detail {
 
@@ -50,13 +43,12 @@ std::vector<Index> unpenalized_set(std::vector<Index> unpenalized, Index feature
   return unpenalized;
 }
 
-std::string singular_message(double lambda, Index column) {
-  const std::string where =
-      column >= 0 ? " (column " + std::to_string(column) + " depends on the ones before it)" : "";
+std::string singular_message(double lambda, const std::string& column) {
+  const std::string where = column.empty() ? "" : " (" + column + " depends on the ones before it)";
   if (lambda == 0.0)
     return "X'X is singular (rank deficient); use a ridge lambda > 0" + where;
   return "X'X + lambda P is singular (lambda = " + format_number(lambda) +
-         "): the unpenalised columns are rank deficient or lambda is too small" + where;
+         "): the unpenalised columns are rank deficient" + where;
 }
 
 void warn_once(const std::string& message) {

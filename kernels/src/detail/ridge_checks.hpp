@@ -19,8 +19,9 @@ void require_lambda(double lambda, const char* who);
 // Sorted, duplicate-free unpenalised indices (validated against features).
 std::vector<Index> unpenalized_set(std::vector<Index> unpenalized, Index features, const char* who);
 
-// The NumericalError message for a singular system.
-std::string singular_message(double lambda, Index column);
+// The NumericalError message for a singular system; `column` ("column 501, the bias,") names
+// the dependent column, or is empty.
+std::string singular_message(double lambda, const std::string& column);
 
 // Prints `message` on stderr the first time it is called in this process, then never again.
 void warn_once(const std::string& message);

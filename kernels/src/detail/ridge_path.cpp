@@ -1,11 +1,5 @@
 // RidgePath: ridge solutions for many lambdas from one symmetric eigendecomposition of the
 // Schur complement of the unpenalised columns (see ridge.hpp for the algebra).
-// GCC 12 warns (-Wmaybe-uninitialized) inside its own AVX-512 intrinsics when Eigen's products are
-// inlined with -march=native: a known false positive in a system header, silenced for the
-// included headers only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <Eigen/Cholesky>
 
 #include <string>
@@ -15,7 +9,6 @@
 #include "rcnav/kernels/ridge.hpp"
 #include "ridge_checks.hpp"
 #include "ridge_lapack.hpp"
-#pragma GCC diagnostic pop
 
 namespace rcnav::kernels {
 
@@ -101,9 +94,15 @@ MatrixXd RidgePath::solve(double lambda) const {
   MatrixXd wp(p, d.outputs);
   if (p > 0) {
     const double s_min = d.s(0), s_max = d.s(p - 1);
-    if (!(s_min + lambda > kSingularTolerance * (s_max + lambda)))
-      throw NumericalError(detail::singular_message(lambda, -1));
-    const VectorXd inv = (d.s.array() + lambda).inverse().matrix();
+    VectorXd inv;
+    if (s_min + lambda > kSingularTolerance * (s_max + lambda)) {
+      inv = (d.s.array() + lambda).inverse().matrix();
+    } else {
+      if (lambda == 0.0) throw NumericalError(detail::singular_message(lambda, ""));
+      // S is positive semi-definite: eigenvalues below 0 are rounding errors of size
+      // eps * s_max, so they count as 0 and every lambda > 0 gives a positive denominator.
+      inv = (d.s.array().max(0.0) + lambda).inverse().matrix();
+    }
     const MatrixXd t = inv.asDiagonal() * d.Vtc;
     wp.noalias() = d.V * t;
   }

@@ -6,6 +6,7 @@
 // (kernels::GramAccumulator) block by block, so a 500,000-step sequence never holds its
 // states in memory. The bias column of z is never penalised.
 #include <span>
+#include <string>
 #include <vector>
 
 #include "rcnav/engine/reservoir_spec.hpp"
@@ -36,6 +37,8 @@ struct ReadoutLayout {
   Index input_offset() const noexcept;   // valid when parts.input
   Index output_offset() const noexcept;  // valid when parts.output
   Index bias_offset() const noexcept;    // valid when parts.bias (always the last column)
+  // What column i of z is: "state k", "input k", "output feedback k" or "bias" (k from 0).
+  std::string column_name(Index i) const;
 };
 
 // A trained readout. weights is n_o x n_z (thesis orientation: y = Wout z).
@@ -66,6 +69,9 @@ struct TrainReport {
   Index samples = 0;             // rows used (after warm-up drop), at the reservoir rate
   VectorXd train_nmse;           // per output, of the linear outputs, from the Gram sums
   double lambda = 0.0;
+  // How the ridge system was solved and its estimated condition number (kernels::RidgeReport).
+  kernels::RidgeMethod solver = kernels::RidgeMethod::Cholesky;
+  double condition = 0.0;
 };
 
 // Sums of one training pass: X'X, X'Y (Gram) and per-output sums of y (for error measures).
@@ -83,8 +89,9 @@ TrainingSums accumulate_training_sums(const Esn& esn, std::span<const MatrixXd> 
                                       std::span<const MatrixXd> targets,
                                       const TrainOptions& options = {});
 
-// Solves (2.19) with the model's spec.ridge (or `lambda` when >= 0). Throws NumericalError
-// for a singular least-squares problem unless options.allow_singular.
+// Solves (2.19) with the model's spec.ridge (or `lambda` when >= 0). Every lambda > 0 is
+// solved; throws NumericalError for a singular least-squares problem (lambda = 0), naming the
+// column by what it is (ReadoutLayout::column_name), unless options.allow_singular.
 Readout solve_readout(const Esn& esn, const TrainingSums& sums, double lambda = -1.0,
                       bool allow_singular = false, TrainReport* report = nullptr);
 

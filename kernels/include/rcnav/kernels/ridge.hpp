@@ -9,8 +9,10 @@
 // Threads: add() uses rcnav::kernel_threads() threads (1 inside a SerialKernelScope); its work
 // is split in fixed tiles and row chunks, so the sums are bit-identical with any thread count.
 // Solves are serial (the factorisation costs far less than the Gram sums).
+#include <functional>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "rcnav/kernels/types.hpp"
@@ -65,29 +67,60 @@ class GramAccumulator {
 struct RidgeOptions {
   double lambda = 0.0;                 // >= 0
   std::vector<Index> unpenalized = {}; // columns of X not penalised (e.g. the bias column)
-  // lambda = 0 with a singular X'X: throw NumericalError (false) or return the minimum-norm
-  // least-squares solution with a warning on stderr (true).
+  // A singular system (lambda = 0 with a rank-deficient X'X, dependent unpenalised columns, or
+  // a lambda below the rounding level of X'X): throw NumericalError (false) or return the
+  // minimum-norm solution with a warning on stderr (true).
   bool allow_singular = false;
+  // Optional: what column i of X is ("bias", "state 12"), for error messages. A caller that
+  // knows the layout of X (the engine) sets it; otherwise columns are named by index.
+  std::function<std::string(Index)> column_name = {};
 
   // Throws InvalidArgument naming the field: lambda < 0, NaN or Inf; an unpenalised index
   // outside [0, features). Duplicated indices are allowed (a set).
   void validate(Index features) const;
 };
 
-// Relative size below which a pivot (ridge_solve) or an eigenvalue (RidgePath, minimum-norm
-// solutions) counts as zero: the system is then singular.
+// Relative size below which a pivot (ridge_solve with lambda = 0 or unpenalised columns) or an
+// eigenvalue (RidgePath with lambda = 0, minimum-norm solutions) counts as zero.
 inline constexpr double kSingularTolerance = 1e-12;
+
+// How ridge_solve solved the system.
+enum class RidgeMethod {
+  Cholesky,     // A = L L' (the normal case)
+  PivotedLdlt,  // Cholesky met a non-positive pivot through rounding: A = P' L D L' P
+  MinimumNorm,  // singular, allow_singular: pinv(A) X'Y
+};
+const char* to_string(RidgeMethod method) noexcept;
+
+struct RidgeReport {
+  RidgeMethod method = RidgeMethod::Cholesky;
+  // Estimated 1-norm condition number of A = X'X + lambda P scaled to a unit diagonal,
+  // S^-1 A S^-1 with S = diag(sqrt(A_ii)) (Hager-Higham estimate, a lower bound within a small
+  // factor). Column scaling of X does not change it; the relative error of S W is about
+  // condition * 1e-16. Infinity for MinimumNorm.
+  double condition = 0.0;
+  Index rank = 0;  // numerical rank of A (features unless MinimumNorm)
+};
 
 // Solves for W (features x outputs). Throws InvalidArgument for lambda < 0 or NaN.
 //
 // Method: Cholesky of A = X'X + lambda P (Eigen LLT, the fastest here: docs/bench_ridge.md).
-// Singularity test: A is singular when the Cholesky fails or when some pivot d_i = L_ii^2
-// satisfies d_i < kSingularTolerance * A_ii. d_i / A_ii is the part of column i of A not
-// explained by the columns before it; the test is invariant to scaling the columns of X.
-// Singular -> NumericalError ("X'X is singular (rank deficient); use a ridge lambda > 0"),
-// or with allow_singular the minimum-norm solution pinv(A) X'Y (symmetric eigendecomposition,
-// eigenvalues <= kSingularTolerance * the largest dropped), with one warning per process.
-MatrixXd ridge_solve(const GramAccumulator& gram, const RidgeOptions& options);
+// - lambda > 0: A is positive definite whenever the unpenalised columns are linearly
+//   independent, so every lambda > 0 is solved. The unpenalised columns are tested first (the
+//   relative-pivot test below on their own block A_UU). If rounding makes a Cholesky pivot
+//   non-positive, the pivoted LDLT' factorisation (Eigen LDLT) is used instead. The system
+//   counts as singular only when no digit of W would be significant: the scaled condition
+//   number (RidgeReport::condition) reaches 1 / eps = 4.5e15, i.e. lambda is below the
+//   rounding level of X'X.
+// - lambda = 0 (least squares): X'X is singular when the Cholesky fails or when some pivot
+//   d_i = L_ii^2 satisfies d_i < kSingularTolerance * A_ii. d_i / A_ii is the part of column i
+//   not explained by the columns before it; the test is invariant to scaling the columns of X.
+// Singular -> NumericalError naming the column (options.column_name), or with allow_singular
+// the minimum-norm solution pinv(A) X'Y (symmetric eigendecomposition, eigenvalues <=
+// kSingularTolerance * the largest dropped), with one warning per process.
+// `report`, when given, receives the method, the condition estimate and the rank.
+MatrixXd ridge_solve(const GramAccumulator& gram, const RidgeOptions& options,
+                     RidgeReport* report = nullptr);
 
 // Convenience: whole X and Y in memory.
 MatrixXd ridge_fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y,
@@ -101,9 +134,10 @@ MatrixXd ridge_fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const M
 //   S = A_PP - A_PU A_UU^-1 A_UP (Schur complement),  c = b_P - A_PU A_UU^-1 b_U,
 // and S = V diag(s) V' is decomposed once. solve(lambda) equals ridge_solve with the same
 // lambda and unpenalised columns (to rounding). The constructor throws NumericalError when the
-// unpenalised columns alone are rank deficient; solve throws NumericalError when
-// s_min + lambda <= kSingularTolerance * (s_max + lambda) (for lambda = 0: X'X singular), and
-// InvalidArgument for lambda < 0 or NaN. Copies share the decomposition; solve is thread-safe.
+// unpenalised columns alone are rank deficient. solve(lambda > 0) always succeeds: when
+// s_min + lambda <= kSingularTolerance * (s_max + lambda), eigenvalues that rounding made
+// negative count as 0 (S is positive semi-definite). solve(0) throws NumericalError when
+// s_min <= kSingularTolerance * s_max (X'X singular), and InvalidArgument for lambda < 0 or NaN. Copies share the decomposition; solve is thread-safe.
 class RidgePath {
  public:
   RidgePath(const GramAccumulator& gram, std::vector<Index> unpenalized = {});
