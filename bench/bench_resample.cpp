@@ -1,15 +1,10 @@
 // resample(x, 1, 10) of 500,000 x 8 (the thesis's long recordings, d_t = 10), plus other rates.
 // Items are input samples (rows x columns) per second. docs/bench_ridge.md has the numbers.
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <benchmark/benchmark.h>
 
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/resample.hpp"
 #include "rcnav/kernels/threading.hpp"
-#pragma GCC diagnostic pop
 
 using namespace rcnav;
 using namespace rcnav::kernels;

@@ -4,10 +4,6 @@
 //   Cholesky:  Eigen LLT | LAPACK dpotrf (OpenBLAS) | CHOLMOD supernodal
 //   RidgePath: LAPACK dsyevd | Eigen SelfAdjointEigenSolver
 // Sizes (rows x features): 45,000 x 636, 168,000 x 1,209, 50,000 x 409, with 4 outputs.
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <benchmark/benchmark.h>
 #include <cblas.h>
 #include <suitesparse/cholmod.h>
@@ -24,7 +20,6 @@
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/ridge.hpp"
 #include "rcnav/kernels/threading.hpp"
-#pragma GCC diagnostic pop
 
 extern "C" void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info,
                         std::size_t uplo_len);

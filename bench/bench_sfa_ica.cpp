@@ -5,10 +5,6 @@
 //  - FastICA with 128 components on 172,800 samples of a random mixture of 128 non-Gaussian
 //    sources, pow3 and gauss, symmetric decorrelation; the counters report the iterations.
 // --rcnav_threads=N sets rcnav's thread count (default: all hardware threads).
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -19,7 +15,6 @@
 #include "rcnav/kernels/fastica.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/sfa.hpp"
-#pragma GCC diagnostic pop
 
 namespace {
 

@@ -1,10 +1,6 @@
 // Reservoir step benchmarks: the fused step (single sequence and batched) over reservoir sizes,
 // densities and both precisions; the dense/CSR crossover; baselines (OpenBLAS, Eigen, std::tanh).
 // Numbers and the command lines to rerun them: docs/bench_step.md.
-// GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics when
-// Eigen reduces or transposes vectors under -march=native (GCC bug 105593).
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <benchmark/benchmark.h>
 #include <cblas.h>
 #include <omp.h>

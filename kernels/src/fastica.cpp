@@ -1,9 +1,5 @@
 // FastICA: centring, PCA whitening, symmetric or deflationary fixed-point iteration, sign and
 // kurtosis ordering (fastica.hpp). The data passes live in detail/fastica_passes.cpp.
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "rcnav/kernels/fastica.hpp"
 
 #include <algorithm>
@@ -23,7 +19,6 @@
 #include "detail/sfa_products.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
-#pragma GCC diagnostic pop
 
 namespace rcnav::kernels {
 namespace {

@@ -16,12 +16,6 @@
 //   y[i] = sum_n x[n] h[i q + M - n p],  0 <= i q + M - n p < L,  0 <= n < rows,
 // for i = 0 .. ceil(rows p / q) - 1, which is computed directly, one polyphase branch per
 // output (only the taps that meet nonzero input samples).
-// GCC 12 warns (-Wmaybe-uninitialized) inside its own AVX-512 intrinsics when Eigen's products are
-// inlined with -march=native: a known false positive in a system header, silenced for the
-// included headers only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "rcnav/kernels/resample.hpp"
 
 #include <algorithm>
@@ -33,7 +27,6 @@
 
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/threading.hpp"
-#pragma GCC diagnostic pop
 
 namespace rcnav::kernels {
 namespace {

@@ -1,9 +1,5 @@
 // Linear SFA: streaming moments (SfaAccumulator), the whitened eigenproblem (fit) and the
 // projection of new data (SfaModel::transform). See sfa.hpp for the method.
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "rcnav/kernels/sfa.hpp"
 
 #include <algorithm>
@@ -17,7 +13,6 @@
 #include "detail/ridge_lapack.hpp"
 #include "detail/sfa_products.hpp"
 #include "rcnav/kernels/error.hpp"
-#pragma GCC diagnostic pop
 
 namespace rcnav::kernels {
 namespace {

@@ -1,10 +1,4 @@
 // Spectral radius: dense eigenvalues (Eigen) for small matrices, Arnoldi (Spectra) above.
-// GCC 12 warns (-Wmaybe-uninitialized) inside its own AVX-512 intrinsics when Eigen's products are
-// inlined with -march=native: a known false positive in a system header, silenced for the
-// included headers only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "rcnav/kernels/spectral.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -18,7 +12,6 @@
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/threading.hpp"
-#pragma GCC diagnostic pop
 
 namespace rcnav::kernels {
 namespace {

@@ -1,10 +1,6 @@
 // FastICA (7.7)-(7.15). Independent truths: known independent non-Gaussian sources (uniform,
 // Laplace, a square wave, sparse bursts) in a random mixture, recovered up to permutation and
 // sign; output moments measured directly; kurtosis recomputed from the outputs.
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -17,7 +13,6 @@
 #include "rcnav/kernels/fastica.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/threading.hpp"
-#pragma GCC diagnostic pop
 
 using namespace rcnav;
 using namespace rcnav::kernels;

@@ -5,10 +5,6 @@
 // resample.m transcribed literally (zero-padding of h, a naive upfirdn = upsample, full
 // convolution, downsample, then the delay cut), compared with the library's polyphase code;
 // (4) signal properties: lengths, sines below the new Nyquist and constants preserved.
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -23,7 +19,6 @@
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/resample.hpp"
 #include "rcnav/kernels/threading.hpp"
-#pragma GCC diagnostic pop
 
 using namespace rcnav;
 using namespace rcnav::kernels;

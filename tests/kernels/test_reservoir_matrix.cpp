@@ -1,10 +1,6 @@
 // ReservoirMatrix: storage choice, conversions, and products checked against a plain
 // long double triple loop, between CSR and dense storage, between batch and single columns,
 // and between thread counts.
-// GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics when
-// Eigen reduces or transposes vectors under -march=native (GCC bug 105593).
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 #include <omp.h>
 

@@ -1,10 +1,6 @@
 // The fused reservoir step and harvest, checked against a plain Eigen + std::tanh transcription
 // of the thesis equations (2.9), (2.10), (2.13)-(2.15), (2.20), against each other (batch versus
 // single sequences, thread counts), and for the echo state property and input validation.
-// GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics when
-// Eigen reduces or transposes vectors under -march=native (GCC bug 105593).
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 
 #include <Eigen/Eigenvalues>

@@ -2,10 +2,6 @@
 // the constraints (7.2)-(7.4) measured on the outputs, Delta values recomputed from the
 // outputs' differences, and Eigen's GeneralizedSelfAdjointEigenSolver on A and B built
 // directly (a different algorithm from the whitening + dsyevd of the kernel).
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -18,7 +14,6 @@
 #include "rcnav/kernels/sfa.hpp"
 #include "rcnav/kernels/threading.hpp"
 #include "random_data.hpp"
-#pragma GCC diagnostic pop
 
 using namespace rcnav;
 using namespace rcnav::kernels;

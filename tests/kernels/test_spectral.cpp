@@ -1,10 +1,6 @@
 // Spectral radius (dense exact and Arnoldi paths, dense and sparse) and rescaling. Truths:
 // matrices with known eigenvalues (hidden by an orthogonal similarity), and Eigen's complex
 // Schur solver (ComplexEigenSolver), an algorithm independent of both paths.
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
@@ -20,7 +16,6 @@
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/spectral.hpp"
 #include "rcnav/kernels/threading.hpp"
-#pragma GCC diagnostic pop
 
 using namespace rcnav;
 using namespace rcnav::kernels;

@@ -1,10 +1,5 @@
 // FastICA data passes (see fastica_passes.hpp): the fixed-point sums for both nonlinearities.
-// GCC 12 false positive inside its AVX-512 intrinsics (Eigen products, -march=native).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "fastica_passes.hpp"
-#pragma GCC diagnostic pop
 
 namespace rcnav::kernels::detail {
 namespace {

@@ -1,9 +1,3 @@
-// GCC 12 warns (-Wmaybe-uninitialized) inside its own AVX-512 intrinsics when Eigen's products are
-// inlined with -march=native: a known false positive in a system header, silenced for the
-// included headers only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "ridge_gram_tiles.hpp"
 
 #include "column_sums.hpp"
@@ -13,7 +7,6 @@
 #include <algorithm>
 
 #include "rcnav/kernels/threading.hpp"
-#pragma GCC diagnostic pop
 
 namespace rcnav::kernels::detail {
 namespace {

@@ -1,9 +1,3 @@
-// GCC 12 warns (-Wmaybe-uninitialized) inside its own AVX-512 intrinsics when Eigen's products are
-// inlined with -march=native: a known false positive in a system header, silenced for the
-// included headers only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "ridge_lapack.hpp"
 
 #include <cblas.h>
@@ -14,7 +8,6 @@
 #include <string>
 
 #include "rcnav/kernels/error.hpp"
-#pragma GCC diagnostic pop
 
 // LAPACK's Fortran symbol (gfortran ABI: string lengths passed as hidden trailing arguments).
 extern "C" void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda,
