@@ -12,15 +12,29 @@ option(RCNAV_NATIVE "Compile with -march=native (binary then runs only on CPUs l
 option(RCNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RCNAV_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(RCNAV_BUILD_BENCH "Build the Google Benchmark executables" ON)
+option(BUILD_SHARED_LIBS "Build rcnav's libraries as shared libraries (default: static)" OFF)
+# Only rcnav::kernels and rcnav::engine (no ODE, CLI11; no sims, experiments, executable, tests
+# or benchmarks): a light build of the library for other programs.
+option(RCNAV_ENGINE_ONLY "Build only the kernels and engine libraries" OFF)
+if(RCNAV_ENGINE_ONLY)
+  set(RCNAV_BUILD_TESTS OFF)
+  set(RCNAV_BUILD_BENCH OFF)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/rcnavDependencies.cmake)
+include(cmake/rcnavGenerated.cmake)
 include(cmake/rcnavOptions.cmake)
 
 add_subdirectory(kernels)
 add_subdirectory(engine)
-add_subdirectory(sims)
-add_subdirectory(experiments)
+if(NOT RCNAV_ENGINE_ONLY)
+  add_subdirectory(sims)
+  add_subdirectory(experiments)
+  # experiments' public headers (result.hpp, sweep.hpp) include nlohmann/json.hpp, which the
+  # engine no longer passes on.
+  target_link_libraries(rcnav_experiments PUBLIC nlohmann_json::nlohmann_json)
+endif()
 
 if(RCNAV_BUILD_BENCH)
   add_subdirectory(bench)

@@ -2,6 +2,7 @@
 # (linked privately, never exported: consumers get none of these).
 add_library(rcnav_flags INTERFACE)
 target_compile_options(rcnav_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
+target_compile_definitions(rcnav_flags INTERFACE EIGEN_MAX_ALIGN_BYTES=${RCNAV_EIGEN_MAX_ALIGN_BYTES})
 if(RCNAV_NATIVE)
   # Opt-in: the binary then needs the build machine's instruction set (AVX-512 here).
   target_compile_options(rcnav_flags INTERFACE -march=native)

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "rcnav/engine/spec_json.hpp"
 #include "rcnav/engine/version.hpp"
 #include "rcnav/kernels/atomic_file.hpp"
 #include "rcnav/kernels/error.hpp"

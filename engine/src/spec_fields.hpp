@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rcnav/engine/reservoir_spec.hpp"
+#include "rcnav/engine/spec_json.hpp"
 
 namespace rcnav::engine::detail {
 

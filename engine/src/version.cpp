@@ -1,4 +1,7 @@
 #include "rcnav/engine/version.hpp"
+
+#include "rcnav/version.hpp"
+
 namespace rcnav {
-const char* version() noexcept { return "0.1.0"; }
+const char* version() noexcept { return RCNAV_VERSION_STRING; }
 }

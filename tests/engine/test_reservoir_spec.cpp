@@ -5,6 +5,7 @@
 #include <string>
 
 #include "rcnav/engine/reservoir_spec.hpp"
+#include "rcnav/engine/spec_json.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "temp_paths.hpp"
 

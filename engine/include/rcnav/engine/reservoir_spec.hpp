@@ -1,7 +1,8 @@
 #pragma once
 // ReservoirSpec: every hyper-parameter of an echo state network (thesis ch. 2, Table 2.2),
 // as a plain struct with defaults, a validate() check, string-keyed field access (for grid
-// searches and command lines) and TOML / JSON conversion.
+// searches and command lines) and TOML conversion. JSON conversion (to_json, spec_from_json)
+// is declared in rcnav/engine/spec_json.hpp, which needs nlohmann-json; this header does not.
 //
 // Field names are the keys of the TOML and JSON files, e.g.
 //
@@ -18,8 +19,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "rcnav/kernels/reservoir_step.hpp"
 #include "rcnav/kernels/types.hpp"
@@ -142,11 +141,5 @@ ReservoirSpec parse_spec_toml(std::string_view text, std::string_view source = "
 ReservoirSpec load_spec_toml(const std::filesystem::path& path);
 std::string to_toml(const ReservoirSpec& spec);       // every field, round-trips exactly
 void save_spec_toml(const std::filesystem::path& path, const ReservoirSpec& spec);  // atomic
-
-// --- JSON (model files; readable from Python) ---
-
-nlohmann::json to_json(const ReservoirSpec& spec);
-// Same rules as TOML: unknown keys and wrong types are errors; validates.
-ReservoirSpec spec_from_json(const nlohmann::json& json, std::string_view source = "spec");
 
 }  // namespace rcnav::engine

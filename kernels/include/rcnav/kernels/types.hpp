@@ -7,6 +7,13 @@
 //  - Time series (inputs, states, targets) are T x n, time along rows, as in the .npy files.
 #include <Eigen/Core>
 
+#include "rcnav/kernels/abi.hpp"
+
+// Eigen's alignment changes how matrices are allocated and freed: it must be the library's
+// (docs/engine.md, "Linking the library": add -DEIGEN_MAX_ALIGN_BYTES=64 to your flags).
+static_assert(EIGEN_MAX_ALIGN_BYTES == RCNAV_EIGEN_MAX_ALIGN_BYTES,
+              "rcnav was built with EIGEN_MAX_ALIGN_BYTES=64: compile with -DEIGEN_MAX_ALIGN_BYTES=64");
+
 namespace rcnav {
 
 using Index = Eigen::Index;
