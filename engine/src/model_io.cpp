@@ -120,7 +120,8 @@ void save_model(const Esn& esn, const fs::path& folder) {
 
   if (esn.trained()) {
     const Readout& r = esn.readout();
-    npy::save_matrix(folder / "Wout.npy", r.weights);
+    // Files hold readouts as (features, outputs), as `rcnav train` writes them: Y = Z @ Wout.
+    npy::save_matrix(folder / "Wout.npy", MatrixXd(r.weights.transpose()));
     const ReadoutLayout& l = r.layout;
     json segments = json::array();
     if (l.parts.state) segments.push_back({{"part", "state"}, {"offset", 0}, {"size", l.n_r}});
@@ -131,6 +132,7 @@ void save_model(const Esn& esn, const fs::path& folder) {
     if (l.parts.bias) segments.push_back({{"part", "bias"}, {"offset", l.bias_offset()}, {"size", 1}});
     write_json(folder / "readout.json", {{"parts", parts_to_json(l.parts)},
                                          {"features", l.features()},
+                                         {"Wout_shape", {"features", "outputs"}},
                                          {"segments", segments},
                                          {"output_function", to_string(r.function)},
                                          {"threshold", r.threshold}});
@@ -207,7 +209,10 @@ Esn load_model(const fs::path& folder) {
     set_field(probe, "output_function", member<std::string>(r, "output_function", readout_file));
     readout.function = probe.output_function;
     readout.threshold = member<double>(r, "threshold", readout_file);
-    readout.weights = load_dense(folder / "Wout.npy", n_o, readout.layout.features());
+    // Format 1 stored Wout as (outputs, features); format 2 stores (features, outputs).
+    const Index n_z = readout.layout.features();
+    readout.weights = format_version == 1 ? load_dense(folder / "Wout.npy", n_o, n_z)
+                                          : MatrixXd(load_dense(folder / "Wout.npy", n_z, n_o).transpose());
     esn.set_readout(std::move(readout));
   }
   return esn;

@@ -1,5 +1,6 @@
 // rcnav train: fits a linear readout Wout (features, outputs) by ridge regression (2.19), or
-// least squares (2.17) with --ridge 0, so that X @ Wout predicts Y.
+// least squares (2.17) with --ridge 0, so that X @ Wout predicts Y. The one readout orientation
+// of rcnav's files: Wout.npy of model folders (format 2) is (features, outputs) too.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -129,7 +130,8 @@ Command add_train(CLI::App& root) {
   auto args = std::make_shared<TrainArgs>();
   CLI::App* app = root.add_subcommand("train", "fit a ridge-regression readout Wout so that X @ Wout predicts Y");
   app->footer(
-      "Output: Wout of shape (features, outputs), or (features + 1, outputs) with --add-bias (bias row last).\n"
+      "Output: Wout of shape (features, outputs), or (features + 1, outputs) with --add-bias (bias row last),\n"
+      "the orientation of Wout.npy in model folders too.\n"
       "3-D (B, T, n) states and targets are stacked along time.");
   app->add_option("--states", args->states, "features X (T, f) or (B, T, f), e.g. from 'rcnav harvest'")->required();
   app->add_option("--targets", args->targets, "targets Y (T, o) or (B, T, o); class labels with --classify")

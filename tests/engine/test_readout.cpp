@@ -3,14 +3,20 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/metrics.hpp"
+#include "rcnav/engine/model_io.hpp"
 #include "rcnav/engine/readout.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "random_data.hpp"
+#include "temp_paths.hpp"
+#include "rcnav/kernels/npy.hpp"
 
 using namespace rcnav;
 using namespace rcnav::engine;
@@ -159,3 +165,32 @@ TEST_CASE("least squares on a rank-deficient z names the column; any ridge lambd
   CHECK(std::isfinite(report.condition));
 }
 
+TEST_CASE("model folders store Wout as (features, outputs), like rcnav train; format 1 still loads",
+          "[readout][model_io]") {
+  ReservoirSpec s = small_spec();
+  s.ridge = 1e-4;
+  Esn esn = Esn::generate(s, 2, 3);
+  const MatrixXd U = random_matrix(120, 2, 21);
+  train(esn, U, random_matrix(120, 3, 22));
+  const MatrixXd expected = predict(esn, U);
+  const std::filesystem::path folder = rcnav::test::unique_temp_path("readout_orientation");
+  save_model(esn, folder);
+  // On disk: n_z x n_o = the transpose of Readout::weights (the thesis's n_o x n_z Wout).
+  const MatrixXd on_disk = npy::load_matrix(folder / "Wout.npy");
+  REQUIRE(on_disk.rows() == 25 + 2 + 1);
+  REQUIRE(on_disk.cols() == 3);
+  CHECK(on_disk == esn.readout().weights.transpose());
+  CHECK(predict(load_model(folder), U) == expected);
+
+  // The same model written by format 1: (outputs, features), format_version 1.
+  npy::save_matrix(folder / "Wout.npy", esn.readout().weights);
+  std::stringstream text;
+  text << std::ifstream(folder / "model.json").rdbuf();
+  std::string json = text.str();
+  const auto at = json.find("\"format_version\": 2");
+  REQUIRE(at != std::string::npos);
+  json.replace(at, std::string("\"format_version\": 2").size(), "\"format_version\": 1");
+  std::ofstream(folder / "model.json") << json;
+  CHECK(predict(load_model(folder), U) == expected);
+  std::filesystem::remove_all(folder);
+}

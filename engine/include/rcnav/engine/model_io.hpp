@@ -8,7 +8,8 @@
 //   Wfb.npy       n_r x n_o (absent without feedback)
 //   bias.npy      n_r (absent without bias)
 //   leak.npy      1 or n_r leak rates
-//   Wout.npy      n_o x n_z readout weights (absent when untrained)
+//   Wout.npy      n_z x n_o readout weights, (features, outputs) like `rcnav train` writes:
+//                 Y = Z @ Wout (absent when untrained; format 1 stored n_o x n_z)
 //   readout.json  parts of z, output function, threshold (absent when untrained)
 //
 // Every file is written atomically; weights are stored as float64 whatever the precision,
@@ -22,7 +23,8 @@
 
 namespace rcnav::engine {
 
-inline constexpr int kModelFormatVersion = 1;
+// 2: Wout.npy is (features, outputs). Format 1 folders ((outputs, features)) still load.
+inline constexpr int kModelFormatVersion = 2;
 
 // Writes the model into `folder` (created if needed; existing model files are replaced and
 // stale ones, e.g. W.npy after saving a sparse W.mtx, removed).
