@@ -8,10 +8,21 @@
 //    asks OpenMP itself (Eigen's parallel matrix products) stays serial there too: TBB
 //    worker threads otherwise start with OpenMP's default of one thread per core, and two
 //    such teams spinning on two cores made ch6.faulttol.S5 2.7 times slower.
+//  - OpenMP waits spin briefly, then sleep: an executable linking rcnav::kernels starts with
+//    GOMP_SPINCOUNT=kDefaultOmpSpinCount unless the user set OMP_WAIT_POLICY or
+//    GOMP_SPINCOUNT (or RCNAV_OMP_WAIT=keep to leave libgomp's default): it re-executes
+//    itself once, before any initialisation, with the variable added, since libgomp reads it
+//    only at load time (kernels/preinit/omp_wait_policy.cpp). libgomp's own default (300,000
+//    spins) made 2 threads 3-5x slower than 1 on a loaded machine. Shared objects (Python
+//    modules) do not get this: set the variable before the interpreter starts.
 //  - Results never depend on the thread count: every kernel's reduction order is fixed by
 //    its block structure, not by the number of threads, and random streams are per task.
 
 namespace rcnav {
+
+// Spins of an OpenMP wait before the thread sleeps, set as GOMP_SPINCOUNT at program start
+// when the user set neither OMP_WAIT_POLICY nor GOMP_SPINCOUNT (libgomp's throttled value).
+inline constexpr const char* kDefaultOmpSpinCount = "1000";
 
 // Sets the number of threads for both TBB and OpenMP (0 = all hardware threads).
 // Returns the count in force. Call once from main, before any parallel work.
