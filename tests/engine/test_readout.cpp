@@ -154,7 +154,7 @@ TEST_CASE("least squares on a rank-deficient z names the column; any ridge lambd
     train(esn, U, Y);
     FAIL("no exception");
   } catch (const NumericalError& e) {
-    CHECK(std::string(e.what()).find("column 27, the bias, depends on the ones before it") !=
+    CHECK(std::string(e.what()).find("column 27, bias, depends on the ones before it") !=
           std::string::npos);
   }
   s.ridge = 1e-10;  // below the old solver's reach, well-posed: the bias is the unpenalised column
