@@ -10,7 +10,8 @@ function(rcnav_add_library layer)
   add_library(rcnav::${layer} ALIAS rcnav_${layer})
   set_target_properties(rcnav_${layer} PROPERTIES EXPORT_NAME ${layer} OUTPUT_NAME rcnav_${layer}
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-    DEFINE_SYMBOL "")  # no <target>_EXPORTS define: shared and static objects compile alike
+    DEFINE_SYMBOL ""  # no <target>_EXPORTS define: shared and static objects compile alike
+    INSTALL_RPATH "$ORIGIN")  # an installed shared layer finds the layers below it beside it
   target_include_directories(rcnav_${layer} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
