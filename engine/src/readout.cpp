@@ -28,6 +28,16 @@ Index ReadoutLayout::bias_offset() const noexcept {
   return output_offset() + (parts.output ? n_o : 0);
 }
 
+std::string ReadoutLayout::column_name(Index i) const {
+  if (parts.state && i < n_r) return fmt::format("state {}", i);
+  if (parts.input && i >= input_offset() && i < input_offset() + n_i)
+    return fmt::format("input {}", i - input_offset());
+  if (parts.output && i >= output_offset() && i < output_offset() + n_o)
+    return fmt::format("output feedback {}", i - output_offset());
+  if (parts.bias && i == bias_offset()) return "bias";
+  return fmt::format("column {}", i);
+}
+
 void Readout::linear(const Eigen::Ref<const MatrixXd>& Z, Eigen::Ref<MatrixXd> Y) const {
   Y.noalias() = weights * Z;
 }
@@ -92,7 +102,7 @@ TrainingSums accumulate_training_sums(const Esn& esn, std::span<const MatrixXd> 
 }
 
 Readout solve_readout(const Esn& esn, const kernels::GramAccumulator& gram, double lambda,
-                      bool allow_singular) {
+                      bool allow_singular, kernels::RidgeReport* solved) {
   const ReadoutLayout layout = esn.layout();
   if (gram.features() != layout.features() || gram.outputs() != esn.outputs())
     throw InvalidArgument("training sums: shape does not match the model");
@@ -102,8 +112,9 @@ Readout solve_readout(const Esn& esn, const kernels::GramAccumulator& gram, doub
   ridge.lambda = lambda >= 0.0 ? lambda : esn.spec().ridge;
   ridge.allow_singular = allow_singular;
   if (layout.parts.bias) ridge.unpenalized.push_back(layout.bias_offset());
+  ridge.column_name = [&layout](Index i) { return layout.column_name(i); };
   Readout readout;
-  readout.weights = kernels::ridge_solve(gram, ridge).transpose();  // outputs x features
+  readout.weights = kernels::ridge_solve(gram, ridge, solved).transpose();  // outputs x features
   readout.layout = layout;
   readout.function = esn.spec().output_function;
   readout.threshold = esn.spec().threshold;
@@ -112,13 +123,16 @@ Readout solve_readout(const Esn& esn, const kernels::GramAccumulator& gram, doub
 
 Readout solve_readout(const Esn& esn, const TrainingSums& sums, double lambda,
                       bool allow_singular, TrainReport* report) {
-  Readout readout = solve_readout(esn, sums.gram, lambda, allow_singular);
+  kernels::RidgeReport solved;
+  Readout readout = solve_readout(esn, sums.gram, lambda, allow_singular, &solved);
   if (report) {
     const MatrixXd W = readout.weights.transpose();  // features x outputs
     // Training error from the sums: |y - Xw|^2 = y'y - 2 w'X'y + w'X'Xw.
     const auto n = static_cast<double>(sums.gram.samples());
     report->samples = sums.gram.samples();
     report->lambda = lambda >= 0.0 ? lambda : esn.spec().ridge;
+    report->solver = solved.method;
+    report->condition = solved.condition;
     report->train_nmse.resize(esn.outputs());
     for (Index j = 0; j < esn.outputs(); ++j) {
       const auto w = W.col(j);

@@ -2,12 +2,21 @@
 // training errors from the Gram sums, prediction paths.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/metrics.hpp"
+#include "rcnav/engine/model_io.hpp"
 #include "rcnav/engine/readout.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "random_data.hpp"
+#include "temp_paths.hpp"
+#include "rcnav/kernels/npy.hpp"
 
 using namespace rcnav;
 using namespace rcnav::engine;
@@ -106,6 +115,14 @@ TEST_CASE("readout layouts switch parts of z", "[readout]") {
   CHECK(l.features() == 13);
   CHECK(l.output_offset() == 10);
   CHECK(l.bias_offset() == 12);
+  CHECK(l.column_name(0) == "state 0");
+  CHECK(l.column_name(9) == "state 9");
+  CHECK(l.column_name(10) == "output feedback 0");
+  CHECK(l.column_name(11) == "output feedback 1");
+  CHECK(l.column_name(12) == "bias");
+  ReadoutLayout with_u{{true, true, false, true}, 4, 2, 1};
+  CHECK(with_u.column_name(5) == "input 1");
+  CHECK(with_u.column_name(6) == "bias");
   ReadoutLayout only_x{{true, false, false, false}, 10, 3, 2};
   CHECK(only_x.features() == 10);
   ReservoirSpec s = small_spec();
@@ -124,4 +141,56 @@ TEST_CASE("training errors: shapes, no rows after warm-up", "[readout]") {
   CHECK_THROWS_AS(train(esn, random_matrix(50, 2, 1), random_matrix(49, 1, 2)), InvalidArgument);
   CHECK_FALSE(esn.trained());
   CHECK_THROWS_AS(esn.readout(), InvalidArgument);
+}
+
+TEST_CASE("least squares on a rank-deficient z names the column; any ridge lambda > 0 solves it",
+          "[readout][singular]") {
+  ReservoirSpec s = small_spec();  // ridge 0: least squares
+  Esn esn = Esn::generate(s, 2, 1);
+  MatrixXd U = random_matrix(200, 2, 11);
+  U.col(1).setOnes();  // input 1 is constant: the bias column depends on it
+  const MatrixXd Y = random_matrix(200, 1, 12);
+  try {
+    train(esn, U, Y);
+    FAIL("no exception");
+  } catch (const NumericalError& e) {
+    CHECK(std::string(e.what()).find("column 27, bias, depends on the ones before it") !=
+          std::string::npos);
+  }
+  s.ridge = 1e-10;  // below the old solver's reach, well-posed: the bias is the unpenalised column
+  esn = Esn::generate(s, 2, 1);
+  const TrainReport report = train(esn, U, Y);
+  CHECK(esn.readout().weights.allFinite());
+  CHECK(report.condition > 1.0);
+  CHECK(std::isfinite(report.condition));
+}
+
+TEST_CASE("model folders store Wout as (features, outputs), like rcnav train; format 1 still loads",
+          "[readout][model_io]") {
+  ReservoirSpec s = small_spec();
+  s.ridge = 1e-4;
+  Esn esn = Esn::generate(s, 2, 3);
+  const MatrixXd U = random_matrix(120, 2, 21);
+  train(esn, U, random_matrix(120, 3, 22));
+  const MatrixXd expected = predict(esn, U);
+  const std::filesystem::path folder = rcnav::test::unique_temp_path("readout_orientation");
+  save_model(esn, folder);
+  // On disk: n_z x n_o = the transpose of Readout::weights (the thesis's n_o x n_z Wout).
+  const MatrixXd on_disk = npy::load_matrix(folder / "Wout.npy");
+  REQUIRE(on_disk.rows() == 25 + 2 + 1);
+  REQUIRE(on_disk.cols() == 3);
+  CHECK(on_disk == esn.readout().weights.transpose());
+  CHECK(predict(load_model(folder), U) == expected);
+
+  // The same model written by format 1: (outputs, features), format_version 1.
+  npy::save_matrix(folder / "Wout.npy", esn.readout().weights);
+  std::stringstream text;
+  text << std::ifstream(folder / "model.json").rdbuf();
+  std::string json = text.str();
+  const auto at = json.find("\"format_version\": 2");
+  REQUIRE(at != std::string::npos);
+  json.replace(at, std::string("\"format_version\": 2").size(), "\"format_version\": 1");
+  std::ofstream(folder / "model.json") << json;
+  CHECK(predict(load_model(folder), U) == expected);
+  std::filesystem::remove_all(folder);
 }
