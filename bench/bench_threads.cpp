@@ -76,7 +76,7 @@ void BM_HarvestLoaded(benchmark::State& state) {
   rcnav::set_thread_count(threads);
   BusyCore busy(state.range(1) != 0);
   for (auto _ : state) {
-    harvest<double>(op, u, {}, states, HarvestOptions{});
+    harvest<double>(op, u, {}, states, HarvestNoise{});
     benchmark::DoNotOptimize(states[0].data());
   }
   rcnav::set_thread_count(0);

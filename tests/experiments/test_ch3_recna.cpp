@@ -28,7 +28,7 @@ ExperimentResult run_tiny(const fs::path& dir, std::vector<std::string> extra = 
   const Config c = make_config(e, Protocol::Full, overrides);
   fs::remove_all(dir);
   fs::create_directories(dir);
-  RunContext ctx{c, Protocol::Full, dir, 7, 0, nullptr};
+  RunContext ctx{c, Protocol::Full, dir, 7, 0, nullptr, "ch3.recna"};
   return e.run(ctx);
 }
 
@@ -107,7 +107,7 @@ TEST_CASE("ch3.recna rejects bad settings with the key in the message", "[ch3][r
   const Experiment& e = *require_experiment("ch3.recna");
   const auto fails = [&](const std::string& set, const std::string& key) {
     const Config c = make_config(e, Protocol::Full, {set});
-    RunContext ctx{c, Protocol::Full, "", 1, 0, nullptr};
+    RunContext ctx{c, Protocol::Full, "", 1, 0, nullptr, "ch3.recna"};
     REQUIRE_THROWS_WITH(e.run(ctx), Catch::Contains(key));
   };
   fails("figures.size=123", "figures.size");

@@ -20,7 +20,7 @@ TEST_CASE("ch3.tmaze runs end to end on a tiny configuration", "[ch3][tmaze]") {
                                {"reservoir.size=20", "data.episodes=4", "protocol.reservoirs=2", "protocol.runs=2"});
   const fs::path dir = rcnav::test::unique_temp_path("ch3_tmaze");
   fs::create_directories(dir);
-  RunContext ctx{c, Protocol::Full, dir, 11, 0, nullptr};
+  RunContext ctx{c, Protocol::Full, dir, 11, 0, nullptr, "ch3.tmaze"};
   const auto r = e.run(ctx);
 
   // 2 noise levels x 2 mazes x 2 robot models x 2 sides, plus the driver's run length per maze.
@@ -55,7 +55,7 @@ TEST_CASE("ch3.tmaze rejects bad settings with the key in the message", "[ch3][t
   const Experiment& e = *require_experiment("ch3.tmaze");
   const auto fails = [&](const std::string& set, const std::string& key) {
     const Config c = make_config(e, Protocol::Full, {set});
-    RunContext ctx{c, Protocol::Full, "", 1, 0, nullptr};
+    RunContext ctx{c, Protocol::Full, "", 1, 0, nullptr, "ch3.tmaze"};
     REQUIRE_THROWS_WITH(e.run(ctx), Catch::Contains(key));
   };
   fails("protocol.runs=3", "protocol.runs");
