@@ -143,7 +143,7 @@ TEST_CASE("catalogue experiments take their chapter, text and config from the ca
     ExperimentResult run(const RunContext&) const override { return {}; }
   };
   CHECK_THROWS_WITH(Toy("ch9.nothing"), Catch::Contains("'ch9.nothing' is not in the catalogue"));
-  CHECK_THROWS_AS(Toy("appA.rl"), InvalidArgument);  // in the catalogue, but no config yet
+  CHECK_THROWS_AS(Toy("appA.rl.braitenberg"), InvalidArgument);  // in the catalogue, but no config yet
 }
 
 TEST_CASE("the percent view of a cross-validation; the held-out split is its last fold", "[common]") {

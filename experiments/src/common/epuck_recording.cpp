@@ -13,9 +13,8 @@
 #include "rcnav/sims/rollout.hpp"
 
 namespace rcnav::experiments {
-namespace {
 
-sims::epuck::EpuckOptions epuck_from_config(const Config& config) {
+sims::epuck::EpuckOptions epuck_options_from_config(const Config& config) {
   sims::epuck::EpuckOptions o;
   const std::string variant = config.string("robot.variant");
   const auto v = sims::epuck::parse_variant(variant);
@@ -32,6 +31,8 @@ sims::epuck::EpuckOptions epuck_from_config(const Config& config) {
   o.validate();
   return o;
 }
+
+namespace {
 
 // The wheel inputs are divided by the largest |wheel speed| of the run, so they span [-1, 1]
 // like the SINAR turn input (the thesis does not say how it scaled its motor inputs; the motor
@@ -58,7 +59,7 @@ MatrixXd epuck_inputs(const sims::Recording& rec, const sims::epuck::EpuckModel&
 }  // namespace
 
 EpuckRun record_epuck_run(const Config& config, std::uint64_t seed, std::int64_t steps) {
-  const auto options = epuck_from_config(config);
+  const auto options = epuck_options_from_config(config);
   const std::string kind = config.has("controller.kind") ? config.string("controller.kind") : "waypoint";
   EpuckRun out;
   out.world = sims::epuck::load_epuck_world(config.string("world.map"));

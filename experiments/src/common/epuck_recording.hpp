@@ -20,6 +20,7 @@
 
 #include "rcnav/experiments/config.hpp"
 #include "rcnav/kernels/types.hpp"
+#include "rcnav/sims/epuck/sim.hpp"
 #include "rcnav/sims/epuck/worlds.hpp"
 #include "rcnav/sims/recording.hpp"
 
@@ -31,6 +32,10 @@ struct EpuckRun {
   MatrixXd inputs;       // steps x 10 (or x 8 without the motors)
   nlohmann::json stats;  // collisions; waypoints reached or side switches
 };
+
+// The robot of robot.variant, robot.dynamics and robot.slip_noise, validated; InvalidArgument
+// naming the key for an unknown variant or dynamics.
+sims::epuck::EpuckOptions epuck_options_from_config(const Config& config);
 
 // `steps` steps of one run; all randomness from `seed`. Throws InvalidArgument naming the
 // config key for an unknown variant, dynamics or controller, or a waypoint follower in a world
