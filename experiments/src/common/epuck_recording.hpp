@@ -20,6 +20,7 @@
 
 #include "rcnav/experiments/config.hpp"
 #include "rcnav/kernels/types.hpp"
+#include "rcnav/sims/epuck/sim.hpp"
 #include "rcnav/sims/epuck/worlds.hpp"
 #include "rcnav/sims/recording.hpp"
 
@@ -36,5 +37,9 @@ struct EpuckRun {
 // config key for an unknown variant, dynamics or controller, or a waypoint follower in a world
 // without waypoint paths.
 EpuckRun record_epuck_run(const Config& config, std::uint64_t seed, std::int64_t steps);
+
+// The robot of the config (robot.variant, robot.dynamics, robot.slip_noise), validated; the
+// same errors as record_epuck_run.
+sims::epuck::EpuckOptions epuck_options_from_config(const Config& config);
 
 }  // namespace rcnav::experiments
