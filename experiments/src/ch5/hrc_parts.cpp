@@ -199,8 +199,9 @@ std::vector<sims::Recording> run_routes(const engine::ReservoirGraph& g, const H
   sims::RolloutOptions run;
   run.steps = o.warmup_steps + o.max_steps;
   const std::int64_t warm = o.warmup_steps;
-  run.stop = [geometry, warm](const sims::RobotSim& sim, const sims::Observation& obs) {
-    return obs.step >= warm && geometry->room_at(sim.pose().position()) == static_cast<int>(std::lround(obs.behaviour));
+  // Stops after the first recorded step in the goal room (obs.pose: where that step was sensed).
+  run.stop = [geometry, warm](const sims::RobotSim&, const sims::Observation& obs) {
+    return obs.step >= warm && geometry->room_at(obs.pose.position()) == static_cast<int>(std::lround(obs.behaviour));
   };
   auto run_some = [&](std::span<const RouteTask> some) {
     std::vector<std::unique_ptr<EpuckSim>> sims_;
@@ -258,8 +259,8 @@ KidnapOutcome run_kidnap(const engine::ReservoirGraph& g, const HrcWorld& w, con
   sims::RolloutOptions run;
   run.steps = o.warmup_steps + o.max_steps;
   const std::int64_t warm = o.warmup_steps;
-  run.stop = [geometry, warm](const sims::RobotSim& s, const sims::Observation& obs) {
-    return obs.step >= warm && geometry->room_at(s.pose().position()) == static_cast<int>(std::lround(obs.behaviour));
+  run.stop = [geometry, warm](const sims::RobotSim&, const sims::Observation& obs) {
+    return obs.step >= warm && geometry->room_at(obs.pose.position()) == static_cast<int>(std::lround(obs.behaviour));
   };
   sims::Script hold;
   if (warm > 0) hold.hold(0, static_cast<int>(warm));
@@ -275,8 +276,8 @@ KidnapOutcome run_kidnap(const engine::ReservoirGraph& g, const HrcWorld& w, con
   sim.teleport(t.kidnap);
   sims::RolloutOptions back;
   back.steps = o.max_steps;
-  back.stop = [geometry, from = t.from](const sims::RobotSim& s, const sims::Observation&) {
-    return geometry->room_at(s.pose().position()) == from;
+  back.stop = [geometry, from = t.from](const sims::RobotSim&, const sims::Observation& obs) {
+    return geometry->room_at(obs.pose.position()) == from;
   };
   out.after = std::move(sims::run_batch(std::span(&ptr, 1), controller, back).front());
   const int kidnap_room = geometry->room_at(t.kidnap.position());
