@@ -179,13 +179,22 @@ class Hrc final : public CatalogueExperiment {
     add_transition_claim(res, out[0], window, env);
     add_figures(res, c, w, s1, out[0], tasks, env);
 
-    // Timing (not in the table: it varies between runs).
+    // Timing (not in the table: it varies between runs). *_task: wall seconds inside the
+    // reservoir tasks, summed over pairs (on a busy machine more than their CPU time).
     double fit_loc = 0, test_loc = 0, fit_nav = 0, routes = 0, kidnap = 0;
     std::int64_t steps = 0;
     for (const auto& p : out)
       fit_loc += p.t_fit_loc, test_loc += p.t_test_loc, fit_nav += p.t_fit_nav, routes += p.t_routes, kidnap += p.t_kidnap,
           steps += p.route_steps;
+    // Per route (index into route_list), over the pairs: completed and shortest counts.
+    std::vector<int> completed_per_route(R, 0), shortest_per_route(R, 0);
+    for (int r = 0; r < pairs; ++r)
+      for (std::size_t i = 0; i < out[static_cast<std::size_t>(r)].routes.size(); ++i)
+        completed_per_route[i] += out[static_cast<std::size_t>(r)].routes[i].completed,
+            shortest_per_route[i] += out[static_cast<std::size_t>(r)].routes[i].shortest;
     res.details = {{"areas", w.areas},
+                   {"completed_per_route", completed_per_route},
+                   {"shortest_per_route", shortest_per_route},
                    {"goals", w.goals},
                    {"routes", R},
                    {"route_list", route_names(tasks)},
@@ -198,13 +207,13 @@ class Hrc final : public CatalogueExperiment {
                    {"closed_loop_robot_steps", steps},
                    {"timing_s",
                     {{"recording", t_record},
-                     {"fit_loc_cpu", fit_loc},
-                     {"test_loc_cpu", test_loc},
-                     {"fit_nav_cpu", fit_nav},
-                     {"routes_cpu", routes},
-                     {"kidnap_cpu", kidnap},
+                     {"fit_loc_task", fit_loc},
+                     {"test_loc_task", test_loc},
+                     {"fit_nav_task", fit_nav},
+                     {"routes_task", routes},
+                     {"kidnap_task", kidnap},
                      {"reservoir_loop_wall", t_loop},
-                     {"closed_loop_steps_per_cpu_s", routes > 0 ? static_cast<double>(steps) / routes : 0.0},
+                     {"closed_loop_steps_per_task_s", routes > 0 ? static_cast<double>(steps) / routes : 0.0},
                      {"total_wall", seconds_since(t_start)}}}};
     return res;
   }
