@@ -8,11 +8,12 @@
 #include "../../experiments/src/ch3/behaviour_criterion.hpp"
 #include "../../experiments/src/ch3/recording_data.hpp"
 #include "../../experiments/src/ch3/sensor_inputs.hpp"
-#include "../../experiments/src/ch3/state_analysis.hpp"
+#include "common/state_analysis.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 
 using namespace rcnav;
+using namespace rcnav::experiments;
 using namespace rcnav::experiments::ch3;
 
 namespace {

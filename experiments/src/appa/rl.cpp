@@ -24,7 +24,7 @@
 #include "appa/arena_environment.hpp"
 #include "appa/goal_rates.hpp"
 #include "appa/rl_setup.hpp"
-#include "ch3/state_analysis.hpp"
+#include "common/state_analysis.hpp"
 #include "common/figures.hpp"
 #include "common/protocol.hpp"
 #include "rcnav/experiments/registry.hpp"
@@ -112,9 +112,9 @@ RunOutcome learn_one(const RlSetup& setup, const sims::epuck::EpuckWorld& world,
   const bool both = std::count(out.state_left.begin(), out.state_left.end(), true) > 0 &&
                     std::count(out.state_left.begin(), out.state_left.end(), false) > 0;
   if (T >= 4 && n_r >= 3 && both) {
-    const auto pca = ch3::principal_components(out.states, 3);
-    const MatrixXd P = ch3::project(pca, out.states);
-    out.separability = ch3::linear_separability(P, out.state_left);
+    const auto pca = principal_components(out.states, 3);
+    const MatrixXd P = project(pca, out.states);
+    out.separability = linear_separability(P, out.state_left);
     out.pc_cue_corr.resize(3);
     for (Index k = 0; k < 3; ++k) out.pc_cue_corr[k] = std::abs(correlation(P.col(k), out.state_left));
     if (keep_pcs) out.pcs = P;

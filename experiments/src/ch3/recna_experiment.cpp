@@ -18,7 +18,7 @@
 #include "recna_runs.hpp"
 #include "recna_settings.hpp"
 #include "recording_data.hpp"
-#include "state_analysis.hpp"
+#include "common/state_analysis.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/engine/readout.hpp"

@@ -58,8 +58,6 @@ MatrixXd epuck_inputs(const sims::Recording& rec, const sims::epuck::EpuckModel&
 
 }  // namespace
 
-sims::epuck::EpuckOptions epuck_options_from_config(const Config& config) { return epuck_from_config(config); }
-
 EpuckRun record_epuck_run(const Config& config, std::uint64_t seed, std::int64_t steps) {
   const auto options = epuck_options_from_config(config);
   const std::string kind = config.has("controller.kind") ? config.string("controller.kind") : "waypoint";

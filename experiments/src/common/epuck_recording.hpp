@@ -42,8 +42,4 @@ sims::epuck::EpuckOptions epuck_options_from_config(const Config& config);
 // without waypoint paths.
 EpuckRun record_epuck_run(const Config& config, std::uint64_t seed, std::int64_t steps);
 
-// The robot of the config (robot.variant, robot.dynamics, robot.slip_noise), validated; the
-// same errors as record_epuck_run.
-sims::epuck::EpuckOptions epuck_options_from_config(const Config& config);
-
 }  // namespace rcnav::experiments

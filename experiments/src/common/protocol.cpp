@@ -16,24 +16,16 @@ namespace rcnav::experiments {
 
 engine::ReservoirSpec reservoir_from_config(const Config& config, std::string_view table,
                                             std::initializer_list<std::string_view> ignore) {
-  const toml::node* node = config.table().get(table);
-  if (node == nullptr || !node->is_table())
+  const auto entries = config.table_entries(table);
+  if (!entries)
     throw InvalidArgument(fmt::format("{}: missing [{}] table in the config", config.origin(), table));
   engine::ReservoirSpec spec;
-  for (const auto& [key, value] : *node->as_table()) {
-    if (std::find(ignore.begin(), ignore.end(), key.str()) != ignore.end()) continue;
-    std::string text;
-    if (const auto* s = value.as_string()) {
-      text = s->get();
-    } else {
-      std::ostringstream os;
-      value.visit([&](auto&& v) { os << v; });
-      text = os.str();
-    }
+  for (const auto& [key, text] : *entries) {
+    if (std::find(ignore.begin(), ignore.end(), key) != ignore.end()) continue;
     try {
-      engine::set_field(spec, key.str(), text);
+      engine::set_field(spec, key, text);
     } catch (const InvalidArgument& e) {
-      throw InvalidArgument(fmt::format("{}.{}: {}", table, key.str(), e.what()));
+      throw InvalidArgument(fmt::format("{}.{}: {}", table, key, e.what()));
     }
   }
   try {

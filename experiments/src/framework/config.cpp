@@ -190,6 +190,24 @@ std::int64_t Config::integer_in(std::string_view key, std::int64_t lo, std::int6
   return v;
 }
 
+std::optional<Config::Entries> Config::table_entries(std::string_view key) const {
+  const toml::node* n = table_.at_path(key).node();
+  if (n == nullptr || !n->is_table()) return std::nullopt;
+  Entries out;
+  for (const auto& [name, value] : *n->as_table()) {
+    std::string text;
+    if (const auto* s = value.as_string()) {
+      text = s->get();
+    } else {
+      std::ostringstream os;
+      value.visit([&](auto&& v) { os << v; });
+      text = os.str();
+    }
+    out.emplace_back(std::string(name.str()), std::move(text));
+  }
+  return out;
+}
+
 std::string Config::to_toml() const {
   std::ostringstream o;
   o << table_;

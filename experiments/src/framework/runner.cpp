@@ -51,24 +51,16 @@ void require_finite_numbers(const toml::node& node, const std::string& key) {
 
 void check_config(const Config& config) {
   require_finite_numbers(config.table(), "");
-  const auto* reservoir = config.table().get_as<toml::table>("reservoir");
-  if (reservoir == nullptr) return;
+  const auto reservoir = config.table_entries("reservoir");
+  if (!reservoir) return;
   // The keys that are spec fields, as the chapters read them; other keys are the chapter's own
   // (and a value a field cannot take is left for the chapter to name).
   const auto& fields = engine::spec_field_names();
   engine::ReservoirSpec spec;
-  for (const auto& [key, value] : *reservoir) {
-    if (std::find(fields.begin(), fields.end(), key.str()) == fields.end()) continue;
-    std::string text;
-    if (const auto* s = value.as_string()) {
-      text = s->get();
-    } else {
-      std::ostringstream os;
-      value.visit([&](auto&& v) { os << v; });
-      text = os.str();
-    }
+  for (const auto& [key, text] : *reservoir) {
+    if (std::find(fields.begin(), fields.end(), key) == fields.end()) continue;
     try {
-      engine::set_field(spec, key.str(), text);
+      engine::set_field(spec, key, text);
     } catch (const InvalidArgument&) {
       continue;
     }
@@ -80,7 +72,7 @@ void check_config(const Config& config) {
   }
   // Data that downsampling and the warm-up leave empty: named here, not later by the folds.
   const auto* steps = config.table().at_path("data.steps").as_integer();
-  if (steps != nullptr && reservoir->contains("downsample") && reservoir->contains("warmup")) {
+  if (steps != nullptr && config.has("reservoir.downsample") && config.has("reservoir.warmup")) {
     const std::int64_t rows = steps->get() / std::max<std::int64_t>(1, spec.downsample);
     if (rows <= spec.warmup)
       throw InvalidArgument(fmt::format(

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
+#include <optional>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -43,6 +45,12 @@ class Config {
   // Range helpers: throw InvalidArgument "key: value is outside [lo, hi]".
   double number_in(std::string_view key, double lo, double hi) const;
   std::int64_t integer_in(std::string_view key, std::int64_t lo, std::int64_t hi) const;
+
+  // The entries of the table `key` (e.g. "reservoir") as (name, value text) pairs, in the text
+  // form `--set` and engine::set_field take (strings unquoted); nullopt when there is no such
+  // table.
+  using Entries = std::vector<std::pair<std::string, std::string>>;
+  std::optional<Entries> table_entries(std::string_view key) const;
 
   const toml::table& table() const noexcept { return table_; }
   std::string to_toml() const;  // canonical text, for results.json provenance

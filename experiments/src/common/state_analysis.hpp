@@ -1,11 +1,11 @@
 #pragma once
-// Analysis of reservoir states recorded in closed loop (Figs 3.6 and 3.7): principal
+// Analysis of reservoir states recorded in closed loop (Figs 3.6, 3.7, A.8): principal
 // components, and how well a linear boundary separates the states of the two behaviours.
 #include <vector>
 
 #include "rcnav/kernels/types.hpp"
 
-namespace rcnav::experiments::ch3 {
+namespace rcnav::experiments {
 
 struct Pca {
   VectorXd mean;         // n
@@ -23,4 +23,4 @@ MatrixXd project(const Pca& pca, const Eigen::Ref<const MatrixXd>& X);
 // labels (true/false), fitted on the same rows: 1 means linearly separable in practice.
 double linear_separability(const Eigen::Ref<const MatrixXd>& P, const std::vector<bool>& labels);
 
-}  // namespace rcnav::experiments::ch3
+}  // namespace rcnav::experiments

@@ -3,7 +3,7 @@
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-#include "state_analysis.hpp"
+#include "common/state_analysis.hpp"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@
 
 #include "rcnav/kernels/error.hpp"
 
-namespace rcnav::experiments::ch3 {
+namespace rcnav::experiments {
 
 Pca principal_components(const Eigen::Ref<const MatrixXd>& X, Index k) {
   const Index T = X.rows(), n = X.cols();
@@ -53,4 +53,4 @@ double linear_separability(const Eigen::Ref<const MatrixXd>& P, const std::vecto
   return static_cast<double>(right) / static_cast<double>(T);
 }
 
-}  // namespace rcnav::experiments::ch3
+}  // namespace rcnav::experiments
