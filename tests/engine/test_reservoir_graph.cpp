@@ -120,7 +120,7 @@ HrcData hrc_data(std::uint64_t seed, int sequences, Index rows) {
     d.loc_targets.push_back(hcat(one_vs_all(now, 3), one_vs_all(before, 3)));
     MatrixXd wheels(rows, 2);
     wheels.col(0) = (ext.col(0) - ext.col(3)).array().tanh();
-    wheels.col(1) = (ext.col(1) * ext.col(4)).array() + 0.3 * ext.col(2).array();
+    wheels.col(1) = ext.col(1).array() * ext.col(4).array() + 0.3 * ext.col(2).array();
     d.nav_targets.push_back(wheels);
   }
   return d;
