@@ -11,25 +11,13 @@ namespace rcnav::engine {
 
 struct GraphState::Impl {
   struct Module {
-    std::unique_ptr<detail::Stepper<double>> sd;
-    std::unique_ptr<detail::Stepper<float>> sf;
+    detail::ModelStepper stepper;
     MatrixXd sample;  // n_i x B: the sources at this base step
     MatrixXd sum;     // n_i x B: Mean sampling's sum of samples since the last update
     MatrixXd u;       // n_i x B: the input of the latest update
     MatrixXd z;       // n_z x B
     Index count = 0;  // samples in sum
     bool updated = false;
-
-    template <class F>
-    decltype(auto) visit(F&& f) {
-      if (sf) return f(*sf);
-      return f(*sd);
-    }
-    template <class F>
-    decltype(auto) visit(F&& f) const {
-      if (sf) return f(static_cast<const detail::Stepper<float>&>(*sf));
-      return f(static_cast<const detail::Stepper<double>&>(*sd));
-    }
   };
 
   const ReservoirGraph* graph = nullptr;
@@ -49,10 +37,7 @@ GraphState::GraphState(const ReservoirGraph& graph, Index batch) : impl_(std::ma
   for (Index m = 0; m < graph.modules(); ++m) {
     const Esn& e = graph.esn(m);
     Impl::Module& mod = s.modules[static_cast<std::size_t>(m)];
-    if (e.spec().precision == Precision::Float)
-      mod.sf = std::make_unique<detail::Stepper<float>>(e.op_float(), e.inputs(), 0, batch);
-    else
-      mod.sd = std::make_unique<detail::Stepper<double>>(e.op(), e.inputs(), 0, batch);
+    mod.stepper = detail::ModelStepper(e, 0, batch);
     mod.sample = MatrixXd::Zero(e.inputs(), batch);
     mod.sum = MatrixXd::Zero(e.inputs(), batch);
     mod.u = MatrixXd::Zero(e.inputs(), batch);
@@ -71,7 +56,7 @@ void GraphState::reset() {
   s.steps = 0;
   for (std::size_t m = 0; m < s.modules.size(); ++m) {
     Impl::Module& mod = s.modules[m];
-    mod.visit([](auto& st) { st.x.setZero(); });
+    mod.stepper.visit([](auto& st) { st.x.setZero(); });
     mod.sum.setZero();
     mod.count = 0;
     mod.updated = false;
@@ -90,7 +75,7 @@ const MatrixXd& GraphState::outputs(Index m) const {
 
 MatrixXd GraphState::reservoir_state(Index m) const {
   (void)impl_->graph->module(m);
-  return impl_->modules[static_cast<std::size_t>(m)].visit(
+  return impl_->modules[static_cast<std::size_t>(m)].stepper.visit(
       [](const auto& st) -> MatrixXd { return st.x.template cast<double>(); });
 }
 
@@ -148,7 +133,7 @@ const std::vector<MatrixXd>& ReservoirGraph::step(GraphState& state,
     const Esn& e = esns_[static_cast<std::size_t>(m)];
     const ReadoutLayout layout = e.layout();
     const Index n_r = e.size(), n_i = e.inputs();
-    mod.visit([&](auto& st) {
+    mod.stepper.visit([&](auto& st) {
       using T = typename std::decay_t<decltype(st.x)>::Scalar;
       st.u = mod.u.template cast<T>();
       st.step();

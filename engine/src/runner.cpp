@@ -14,20 +14,8 @@ namespace rcnav::engine {
 struct EsnRunner::Impl {
   Esn model;  // a copy shares the immutable weights: cheap, and keeps them alive
   ReadoutLayout layout;
-  std::unique_ptr<detail::Stepper<double>> sd;
-  std::unique_ptr<detail::Stepper<float>> sf;
+  detail::ModelStepper stepper;
   MatrixXd z, out, fb;  // n_z x B, n_o x B, n_o x B
-
-  template <class F>
-  decltype(auto) visit(F&& f) {
-    if (sf) return f(*sf);
-    return f(*sd);
-  }
-  template <class F>
-  decltype(auto) visit(F&& f) const {
-    if (sf) return f(static_cast<const detail::Stepper<float>&>(*sf));
-    return f(static_cast<const detail::Stepper<double>&>(*sd));
-  }
 };
 
 EsnRunner::EsnRunner(const Esn& model, Index batch) : impl_(std::make_unique<Impl>()) {
@@ -36,12 +24,7 @@ EsnRunner::EsnRunner(const Esn& model, Index batch) : impl_(std::make_unique<Imp
   Impl& m = *impl_;
   m.model = model;
   m.layout = model.layout();
-  if (model.spec().precision == Precision::Float)
-    m.sf = std::make_unique<detail::Stepper<float>>(model.op_float(), model.inputs(),
-                                                    model.outputs(), batch);
-  else
-    m.sd = std::make_unique<detail::Stepper<double>>(model.op(), model.inputs(), model.outputs(),
-                                                     batch);
+  m.stepper = detail::ModelStepper(model, model.outputs(), batch);
   m.z = MatrixXd::Zero(m.layout.features(), batch);
   m.out = MatrixXd::Zero(model.outputs(), batch);
   m.fb = MatrixXd::Zero(model.outputs(), batch);
@@ -57,7 +40,7 @@ const MatrixXd& EsnRunner::feedback() const noexcept { return impl_->fb; }
 const MatrixXd& EsnRunner::extended_state() const noexcept { return impl_->z; }
 
 void EsnRunner::reset() {
-  impl_->visit([](auto& s) { s.x.setZero(); });
+  impl_->stepper.visit([](auto& s) { s.x.setZero(); });
   impl_->fb.setZero();
   impl_->out.setZero();
   impl_->z.setZero();
@@ -71,7 +54,7 @@ void EsnRunner::set_state(const Eigen::Ref<const MatrixXd>& x, const MatrixXd& y
   if (y_prev.size() != 0 && (y_prev.rows() != m.model.outputs() || y_prev.cols() != batch()))
     throw InvalidArgument(fmt::format("feedback: shape {} x {}, need {} x {}", y_prev.rows(),
                                       y_prev.cols(), m.model.outputs(), batch()));
-  m.visit([&](auto& s) { s.x = x.cast<typename std::decay_t<decltype(s.x)>::Scalar>(); });
+  m.stepper.visit([&](auto& s) { s.x = x.cast<typename std::decay_t<decltype(s.x)>::Scalar>(); });
   if (y_prev.size() != 0)
     m.fb = y_prev;
   else
@@ -83,11 +66,11 @@ void EsnRunner::enable_state_noise(const std::vector<Index>& streams) {
   if (static_cast<Index>(streams.size()) != batch())
     throw InvalidArgument(fmt::format("streams: {} entries for a batch of {}", streams.size(), batch()));
   const double variance = m.model.spec().noise_variance;
-  m.visit([&](auto& s) { s.enable_noise(std::sqrt(variance), noise_seed(m.model.spec()), streams); });
+  m.stepper.visit([&](auto& s) { s.enable_noise(std::sqrt(variance), noise_seed(m.model.spec()), streams); });
 }
 
 MatrixXd EsnRunner::state() const {
-  return impl_->visit([](const auto& s) -> MatrixXd { return s.x.template cast<double>(); });
+  return impl_->stepper.visit([](const auto& s) -> MatrixXd { return s.x.template cast<double>(); });
 }
 
 const MatrixXd& EsnRunner::step(const Eigen::Ref<const MatrixXd>& u) {
@@ -115,7 +98,7 @@ const MatrixXd& EsnRunner::step(const Eigen::Ref<const MatrixXd>& u, const Outpu
   if (!m.model.trained() && !all_forced)
     throw InvalidArgument("readout: the model is not trained (only pure teacher forcing can step)");
 
-  m.visit([&](auto& s) {
+  m.stepper.visit([&](auto& s) {
     using T = typename std::decay_t<decltype(s.x)>::Scalar;
     if (n_i > 0) s.u = u.template cast<T>();
     if (m.model.has_feedback()) s.y = m.fb.template cast<T>();

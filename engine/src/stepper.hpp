@@ -2,6 +2,7 @@
 // Internal: B columns of reservoir state advanced one step at a time through
 // kernels::reservoir_step, in the model's precision T, with per-sequence state noise.
 // Shared by harvesting (teacher forcing) and EsnRunner (closed loop).
+#include <memory>
 #include <vector>
 
 #include "rcnav/engine/esn.hpp"
@@ -45,6 +46,34 @@ struct Stepper {
     kernels::reservoir_step<T>(*op, x, u, y, x_next, ws, noise_ptr);
     x.swap(x_next);
   }
+};
+
+// A Stepper in the model's precision, chosen at run time: visit(f) calls f with the
+// Stepper<double> or Stepper<float> it holds (EsnRunner and the reservoir graph's modules).
+class ModelStepper {
+ public:
+  ModelStepper() = default;
+  ModelStepper(const Esn& esn, Index n_o, Index batch) {
+    if (esn.spec().precision == Precision::Float)
+      sf_ = std::make_unique<Stepper<float>>(esn.op_float(), esn.inputs(), n_o, batch);
+    else
+      sd_ = std::make_unique<Stepper<double>>(esn.op(), esn.inputs(), n_o, batch);
+  }
+
+  template <class F>
+  decltype(auto) visit(F&& f) {
+    if (sf_) return f(*sf_);
+    return f(*sd_);
+  }
+  template <class F>
+  decltype(auto) visit(F&& f) const {
+    if (sf_) return f(static_cast<const Stepper<float>&>(*sf_));
+    return f(static_cast<const Stepper<double>&>(*sd_));
+  }
+
+ private:
+  std::unique_ptr<Stepper<double>> sd_;
+  std::unique_ptr<Stepper<float>> sf_;
 };
 
 // Calls f(op) with the model's operator in its precision (double or float).

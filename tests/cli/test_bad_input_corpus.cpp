@@ -14,6 +14,9 @@
 
 #include "cli_support.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_bad_input_corpus {
+
 using namespace cli_test;
 using rcnav::MatrixXd;
 
@@ -298,3 +301,5 @@ TEST_CASE("the lock of a killed holder is released: the next writer goes through
   ::close(ready[0]);
   ::close(ready[1]);
 }
+
+}  // namespace rcnav_test_cli_bad_input_corpus

@@ -3,6 +3,9 @@
 
 #include "cli_support.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_demo {
+
 using namespace cli_test;
 
 namespace {
@@ -46,3 +49,5 @@ TEST_CASE("demo rejects bad sizes", "[cli][demo]") {
   CHECK(r.code == 2);
   CHECK(contains(r.err, "rcnav demo: error: --task narma"));
 }
+
+}  // namespace rcnav_test_cli_demo

@@ -8,6 +8,9 @@
 
 #include "cli_support.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_errors {
+
 using namespace cli_test;
 using rcnav::MatrixXd;
 
@@ -197,3 +200,5 @@ TEST_CASE("help and version exit with 0", "[cli]") {
   }
   CHECK(contains(run_rcnav(dir, "harvest --help").out, "--leak-form"));
 }
+
+}  // namespace rcnav_test_cli_errors

@@ -13,6 +13,9 @@
 #include "rcnav/engine/reservoir_spec.hpp"
 #include "rcnav/kernels/error.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_fuzz_inputs {
+
 using namespace cli_test;
 using rcnav::MatrixXd;
 
@@ -120,3 +123,5 @@ TEST_CASE("rcnav on fuzzed .npy and spec files exits 0 or 2 with one line, never
   }
   std::printf("fuzz rcnav: %d runs, %d exit 0, %d exit 2\n", 2 * count, exit0, exit2);
 }
+
+}  // namespace rcnav_test_cli_fuzz_inputs

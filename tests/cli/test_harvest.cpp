@@ -7,6 +7,9 @@
 
 #include "cli_support.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_harvest {
+
 using namespace cli_test;
 using rcnav::Index;
 using rcnav::MatrixXd;
@@ -229,3 +232,5 @@ TEST_CASE("harvest --spec generates a reservoir and --save-weights reproduces it
   CHECK(contains(r.out, "n_r: 20\n"));
   CHECK(value_of(r.out, "spectral_radius") == Approx(0.8).epsilon(1e-9));
 }
+
+}  // namespace rcnav_test_cli_harvest

@@ -6,6 +6,9 @@
 
 #include "cli_support.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_info {
+
 using namespace cli_test;
 using rcnav::MatrixXd;
 
@@ -52,3 +55,5 @@ TEST_CASE("info reads sparse Matrix Market files", "[cli][info]") {
   CHECK(value_of(r.out, "density") == Approx(3.0 / 9.0));
   CHECK(value_of(r.out, "spectral_radius") == Approx(std::cbrt(3.0)).epsilon(1e-9));
 }
+
+}  // namespace rcnav_test_cli_info

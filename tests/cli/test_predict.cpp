@@ -4,6 +4,9 @@
 
 #include "cli_support.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_predict {
+
 using namespace cli_test;
 using rcnav::Index;
 using rcnav::MatrixXd;
@@ -96,3 +99,5 @@ TEST_CASE("harvest, train and predict chain up: predictions equal the fitted val
   const double mse = (P - y).bottomRows(150).squaredNorm() / 150.0;
   CHECK(mse < 1e-3);
 }
+
+}  // namespace rcnav_test_cli_predict

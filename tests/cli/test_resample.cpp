@@ -6,6 +6,9 @@
 
 #include "cli_support.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_resample {
+
 using namespace cli_test;
 using rcnav::Index;
 using rcnav::MatrixXd;
@@ -81,3 +84,5 @@ TEST_CASE("resample works column by column and sequence by sequence", "[cli][res
   CHECK(slice3(s3, 0) == load(dir / "ABr.npy"));
   CHECK((slice3(s3, 1) - 2 * load(dir / "ABr.npy")).cwiseAbs().maxCoeff() < 1e-12);
 }
+
+}  // namespace rcnav_test_cli_resample

@@ -15,6 +15,9 @@
 #include "rcnav/kernels/sfa.hpp"
 #pragma GCC diagnostic pop
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_sfa_ica {
+
 using namespace cli_test;
 using rcnav::Index;
 using rcnav::MatrixXd;
@@ -130,3 +133,5 @@ TEST_CASE("sfa and ica reject bad arguments with one line and exit code 2", "[cl
   }
   CHECK_FALSE(std::filesystem::exists(dir / "Y.npy"));
 }
+
+}  // namespace rcnav_test_cli_sfa_ica

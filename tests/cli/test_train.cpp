@@ -9,6 +9,9 @@
 
 #include "cli_support.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_cli_train {
+
 using namespace cli_test;
 using rcnav::Index;
 using rcnav::MatrixXd;
@@ -156,3 +159,5 @@ TEST_CASE("train --classify turns labels into +-1 one-vs-all targets", "[cli][tr
     CHECK(max_rel_diff(load(dir / "Wout.npy"), ridge_by_qr(X, fisher, 0.1)) < 1e-10);
   }
 }
+
+}  // namespace rcnav_test_cli_train

@@ -27,5 +27,6 @@ add_test(NAME consumer/install_and_link
     "-DLAUNCHERS=${_launchers}"
     "-DEXTRA_FLAGS=${_flags}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(consumer/install_and_link PROPERTIES TIMEOUT 1800
+# COST: start it first, so its builds overlap the many short cases instead of trailing them.
+set_tests_properties(consumer/install_and_link PROPERTIES TIMEOUT 1800 COST 10000
   PASS_REGULAR_EXPRESSION "consumer: ok")

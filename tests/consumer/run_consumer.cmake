@@ -46,27 +46,35 @@ set(first "${LAST_OUTPUT}")
 
 # 2. Shared, engine-only rcnav, configured like this build. Its build folder sits beside this
 # build's (build/<preset>-consumer-shared), so that ccache, which rewrites paths relative to the
-# build folder, finds the objects of this build (same compile commands).
-get_filename_component(build_name ${RCNAV_BUILD_DIR} NAME)
-set(shared_build ${RCNAV_BUILD_DIR}/../${build_name}-consumer-shared)
-set(shared_prefix ${PREFIX}-shared)
-file(REMOVE_RECURSE ${shared_prefix})
-run(${CMAKE_COMMAND} -S ${RCNAV_SOURCE_DIR} -B ${shared_build} -G ${GENERATOR}
-    -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DBUILD_SHARED_LIBS=ON -DRCNAV_ENGINE_ONLY=ON
-    -DRCNAV_NATIVE=${NATIVE} -DRCNAV_SANITIZE=${SANITIZE} ${LAUNCHERS})
-run(${CMAKE_COMMAND} --build ${shared_build})
-run(${CMAKE_COMMAND} --install ${shared_build} --prefix ${shared_prefix})
-check_no_paths(${shared_prefix})
-file(GLOB shared_libs ${shared_prefix}/lib*/librcnav_engine.so*)
-if(NOT shared_libs)
-  message(FATAL_ERROR "consumer: no librcnav_engine.so installed by the shared build")
+# build folder, finds the objects of this build (same compile commands). The Release suite
+# checks it; the sanitizer suite skips it (a second sanitized build of kernels and engine, 4-5
+# CPU-minutes in CI, for packaging that the sanitizers do not look at).
+set(align_prefix ${PREFIX})
+if(NOT SANITIZE)
+  get_filename_component(build_name ${RCNAV_BUILD_DIR} NAME)
+  set(shared_build ${RCNAV_BUILD_DIR}/../${build_name}-consumer-shared)
+  set(shared_prefix ${PREFIX}-shared)
+  file(REMOVE_RECURSE ${shared_prefix})
+  run(${CMAKE_COMMAND} -S ${RCNAV_SOURCE_DIR} -B ${shared_build} -G ${GENERATOR}
+      -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DBUILD_SHARED_LIBS=ON -DRCNAV_ENGINE_ONLY=ON
+      -DRCNAV_NATIVE=${NATIVE} -DRCNAV_SANITIZE=${SANITIZE} ${LAUNCHERS})
+  run(${CMAKE_COMMAND} --build ${shared_build})
+  run(${CMAKE_COMMAND} --install ${shared_build} --prefix ${shared_prefix})
+  check_no_paths(${shared_prefix})
+  file(GLOB shared_libs ${shared_prefix}/lib*/librcnav_engine.so*)
+  if(NOT shared_libs)
+    message(FATAL_ERROR "consumer: no librcnav_engine.so installed by the shared build")
+  endif()
+  build_app(${shared_prefix} ${APP_BUILD}-shared -DRCNAV_CONSUMER_EXPECT_LIGHT=ON)
+  set(align_prefix ${shared_prefix})
+else()
+  message("consumer: shared engine-only build skipped in the sanitizer suite")
 endif()
-build_app(${shared_prefix} ${APP_BUILD}-shared -DRCNAV_CONSUMER_EXPECT_LIGHT=ON)
 
 # 3. Another Eigen alignment (no -DEIGEN_MAX_ALIGN_BYTES=64, no -march): refused at configure.
 file(REMOVE_RECURSE ${APP_BUILD}-align)
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${APP_SOURCE} -B ${APP_BUILD}-align -G ${GENERATOR}
-    -DCMAKE_PREFIX_PATH=${shared_prefix} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
+    -DCMAKE_PREFIX_PATH=${align_prefix} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc EQUAL 0 OR NOT err MATCHES "EIGEN_MAX_ALIGN_BYTES=64")
   message(FATAL_ERROR "consumer: a different Eigen alignment was not refused at configure time (${rc})\n${out}\n${err}")

@@ -5,6 +5,9 @@
 #include "rcnav/engine/classification.hpp"
 #include "rcnav/kernels/error.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_classification {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 
@@ -89,3 +92,5 @@ TEST_CASE("Fisher relabelling, event form (2.24), on a hand-counted example", "[
   MatrixXd single = one_vs_all({0, -1, 0}, 2);  // class 1 never occurs
   CHECK_THROWS_AS(fisher_relabel_events(single), InvalidArgument);
 }
+
+}  // namespace rcnav_test_engine_classification

@@ -12,11 +12,14 @@
 #include "rcnav/kernels/ridge.hpp"
 #include "random_data.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_cross_validation {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 using rcnav::test::random_matrix;
 
-TEST_CASE("contiguous blocks cover the rows; the first rows mod k blocks are one longer", "[cv]") {
+TEST_CASE("contiguous blocks cover the rows, and the first rows mod k blocks are one longer", "[cv]") {
   CHECK(contiguous_blocks(10, 3) == std::vector<Block>{{0, 4}, {4, 7}, {7, 10}});
   CHECK(contiguous_blocks(9, 3) == std::vector<Block>{{0, 3}, {3, 6}, {6, 9}});
   const auto b = contiguous_blocks(126000 / 20, 7);  // ch4.event.sinar at d_t = 20
@@ -206,3 +209,5 @@ TEST_CASE("cross-validation on states harvested once: the held-out split is the 
   CHECK_THROWS_WITH(cross_validate_series(esn, states, train_rr, eval.topRows(T - 1), o),
                     Catch::Contains("eval targets"));
 }
+
+}  // namespace rcnav_test_engine_cross_validation

@@ -6,6 +6,9 @@
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/kernels/error.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_generation {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 
@@ -89,7 +92,7 @@ TEST_CASE("Gaussian weights have mean 0 and variance scaling^2", "[generate]") {
   CHECK(var == Approx(9.0).epsilon(0.06));
 }
 
-TEST_CASE("pools give per-unit leak rates; spectral radius 0 gives W = 0", "[generate]") {
+TEST_CASE("pools give per-unit leak rates, and spectral radius 0 gives W = 0", "[generate]") {
   ReservoirSpec s;
   s.size = 9;
   s.pools = {{1.0 / 3, 0, 0.1}, {1.0 / 3, 0, 0.5}, {1.0 / 3, 0, 1.0}};
@@ -132,3 +135,5 @@ TEST_CASE("float precision builds a float operator equal to the rounded double o
   s.precision = Precision::Double;
   CHECK_THROWS_AS(Esn::generate(s, 2, 1).op_float(), InvalidArgument);
 }
+
+}  // namespace rcnav_test_engine_generation

@@ -13,6 +13,9 @@
 #include "rcnav/kernels/random.hpp"
 #include "random_data.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_grc {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 using rcnav::test::random_matrix;
@@ -287,3 +290,5 @@ TEST_CASE("bad generative-model arguments throw with the field named", "[grc]") 
   // inputs_as_nodes needs inputs.
   CHECK_THROWS_AS(inputs_as_nodes(e2, small_spec()), InvalidArgument);
 }
+
+}  // namespace rcnav_test_engine_grc

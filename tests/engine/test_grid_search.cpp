@@ -11,6 +11,9 @@
 #include "rcnav/kernels/random.hpp"
 #include "random_data.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_grid_search {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 using rcnav::test::random_matrix;
@@ -115,3 +118,5 @@ TEST_CASE("evaluate_over_reservoirs: seeds derive_seed(seed, {r}), thread-indepe
   CHECK(one.at("test_nmse").std == two.at("test_nmse").std);
   CHECK_THROWS_AS(evaluate_over_reservoirs(base_spec(), 0, record), InvalidArgument);
 }
+
+}  // namespace rcnav_test_engine_grid_search

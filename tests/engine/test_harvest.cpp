@@ -9,6 +9,9 @@
 #include "rcnav/kernels/random.hpp"
 #include "random_data.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_harvest {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 using rcnav::test::random_matrix;
@@ -91,7 +94,7 @@ TEST_CASE("extended states are (x, u, y_prev, 1) with warm-up drop", "[harvest]"
   CHECK(Zw == Z.bottomRows(7));
 }
 
-TEST_CASE("feedback without a teacher is an error; shapes are checked", "[harvest]") {
+TEST_CASE("feedback without a teacher is an error, and shapes are checked", "[harvest]") {
   const Esn esn = tiny_model(LeakForm::After);
   const MatrixXd U = random_matrix(5, 2, 1);
   CHECK_THROWS_AS(harvest(esn, U), InvalidArgument);
@@ -168,7 +171,7 @@ TEST_CASE("EsnRunner with every output forced reproduces teacher-forced harvesti
   CHECK_THROWS_AS(runner.step(U.row(0).transpose()), InvalidArgument);  // untrained free run
 }
 
-TEST_CASE("downsampling: decimation keeps every d-th row; resample length is ceil(T/d)", "[harvest]") {
+TEST_CASE("downsampling: decimation keeps every d-th row, and resample length is ceil(T/d)", "[harvest]") {
   ReservoirSpec spec;
   spec.downsample = 4;
   spec.downsample_mode = DownsampleMode::Decimate;
@@ -197,3 +200,5 @@ TEST_CASE("downsampling: decimation keeps every d-th row; resample length is cei
   pre.inputs_downsampled = true;
   CHECK(harvest(esn, x) == harvest(esn, d, MatrixXd(), pre));
 }
+
+}  // namespace rcnav_test_engine_harvest

@@ -11,6 +11,9 @@
 #include "rcnav/engine/readout.hpp"
 #include "rcnav/kernels/random.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_memory_capacity {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 
@@ -83,3 +86,5 @@ TEST_CASE("memory capacity of a linear orthogonal reservoir is close to, and at 
   INFO("MC(W = 0) = " << memoryless);
   CHECK(memoryless == Approx(1.0).margin(0.05));
 }
+
+}  // namespace rcnav_test_engine_memory_capacity

@@ -6,6 +6,9 @@
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/kernels/error.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_metrics {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 
@@ -33,7 +36,7 @@ TEST_CASE("NMSE of a perfect prediction is 0 and of the mean predictor 1", "[met
   CHECK_THROWS_AS(nmse(y, y.topRows(3)), InvalidArgument);
 }
 
-TEST_CASE("classification rate needs the whole vector to match; TP_i per class", "[metrics]") {
+TEST_CASE("classification rate needs the whole vector to match, and TP_i per class", "[metrics]") {
   MatrixXd target(5, 3), pred(5, 3);
   target << 1, -1, -1,  //
       -1, 1, -1,        //
@@ -58,3 +61,5 @@ TEST_CASE("mean Euclidean error", "[metrics]") {
   b << 3, 4, 1, 1;
   CHECK(mean_euclidean_error(a, b) == Approx(2.5));  // (5 + 0) / 2
 }
+
+}  // namespace rcnav_test_engine_metrics

@@ -12,6 +12,9 @@
 #include "random_data.hpp"
 #include "temp_paths.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_model_io {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 using rcnav::test::random_matrix;
@@ -167,3 +170,5 @@ TEST_CASE("damaged model folders give errors naming the file", "[model_io]") {
   CHECK_THROWS_AS(load_model(folder), IoError);
   fs::remove_all(folder);
 }
+
+}  // namespace rcnav_test_engine_model_io

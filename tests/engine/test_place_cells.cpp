@@ -17,6 +17,9 @@
 #include "rcnav/kernels/random.hpp"
 #pragma GCC diagnostic pop
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_place_cells {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 
@@ -188,3 +191,5 @@ TEST_CASE("Place-cell decoder rejects bad input", "[place_cells][errors]") {
   CHECK_THROWS_AS(mean_euclidean_error(pos, pos.topRows(3)), InvalidArgument);
   CHECK(mean_euclidean_error(pos, pos) == 0.0);
 }
+
+}  // namespace rcnav_test_engine_place_cells

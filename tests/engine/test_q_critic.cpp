@@ -22,6 +22,9 @@
 #include "rcnav/kernels/threading.hpp"
 #pragma GCC diagnostic pop
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_q_critic {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 using rcnav::test::random_matrix;
@@ -505,3 +508,5 @@ TEST_CASE("bad critic and learner options are rejected naming the field", "[q_cr
   Corridor env(3, 0);  // 2 sensors, the learner expects 3
   CHECK_THROWS_WITH(learner.run(env), Catch::Contains("environment: 2 sensors and 1 cues"));
 }
+
+}  // namespace rcnav_test_engine_q_critic

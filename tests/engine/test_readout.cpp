@@ -18,6 +18,9 @@
 #include "temp_paths.hpp"
 #include "rcnav/kernels/npy.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_readout {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 using rcnav::test::random_matrix;
@@ -143,7 +146,7 @@ TEST_CASE("training errors: shapes, no rows after warm-up", "[readout]") {
   CHECK_THROWS_AS(esn.readout(), InvalidArgument);
 }
 
-TEST_CASE("least squares on a rank-deficient z names the column; any ridge lambda > 0 solves it",
+TEST_CASE("least squares on a rank-deficient z names the column, and any ridge lambda > 0 solves it",
           "[readout][singular]") {
   ReservoirSpec s = small_spec();  // ridge 0: least squares
   Esn esn = Esn::generate(s, 2, 1);
@@ -165,7 +168,7 @@ TEST_CASE("least squares on a rank-deficient z names the column; any ridge lambd
   CHECK(std::isfinite(report.condition));
 }
 
-TEST_CASE("model folders store Wout as (features, outputs), like rcnav train; format 1 still loads",
+TEST_CASE("model folders store Wout as (features, outputs), like rcnav train, and format 1 still loads",
           "[readout][model_io]") {
   ReservoirSpec s = small_spec();
   s.ridge = 1e-4;
@@ -194,3 +197,5 @@ TEST_CASE("model folders store Wout as (features, outputs), like rcnav train; fo
   CHECK(predict(load_model(folder), U) == expected);
   std::filesystem::remove_all(folder);
 }
+
+}  // namespace rcnav_test_engine_readout

@@ -11,6 +11,9 @@
 #include "rcnav/kernels/error.hpp"
 #include "random_data.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_reservoir_graph {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 using Catch::Matchers::Contains;
@@ -510,3 +513,5 @@ TEST_CASE("graph: bad calls throw naming the module or argument", "[graph]") {
   wrong.pop_back();
   CHECK_THROWS_WITH(g.set_readouts(g.index("loc"), wrong), Contains("module 'loc': 1 readouts given"));
 }
+
+}  // namespace rcnav_test_engine_reservoir_graph

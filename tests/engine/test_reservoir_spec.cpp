@@ -9,6 +9,9 @@
 #include "rcnav/kernels/error.hpp"
 #include "temp_paths.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_reservoir_spec {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 
@@ -81,7 +84,7 @@ TEST_CASE("pools: fractions are rounded, the last fraction pool takes the remain
   CHECK(error_of([&] { s.validate(); }).find("leak") != std::string::npos);
 }
 
-TEST_CASE("set_field parses TOML value texts; get_field is its inverse", "[spec]") {
+TEST_CASE("set_field parses TOML value texts, and get_field is its inverse", "[spec]") {
   ReservoirSpec s;
   set_field(s, "leak", "0.6");
   set_field(s, "size", "800");
@@ -171,3 +174,5 @@ TEST_CASE("save and load TOML files", "[spec][toml]") {
   std::filesystem::remove(path);
   CHECK_THROWS_AS(load_spec_toml(path), IoError);
 }
+
+}  // namespace rcnav_test_engine_reservoir_spec

@@ -11,6 +11,9 @@
 #include "rcnav/kernels/random.hpp"
 #include "random_data.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_engine_runner {
+
 using namespace rcnav;
 using namespace rcnav::engine;
 using rcnav::test::random_matrix;
@@ -108,7 +111,7 @@ TEST_CASE("forcing a subset of outputs feeds back forced values for those, predi
   CHECK(via_run.row(19) == prev_pred.transpose());
 }
 
-TEST_CASE("batched free runs equal single runs; reset and set_state", "[runner]") {
+TEST_CASE("batched free runs equal single runs, and reset and set_state", "[runner]") {
   ReservoirSpec s;
   s.size = 20;
   s.feedback = true;
@@ -327,3 +330,5 @@ TEST_CASE("closed-loop training rejects bad options and models", "[runner][close
   plain.set_readout(solve_readout(plain, ps));
   REQUIRE_THROWS_WITH(train_closed_loop(plain, ps, data.u, data.y, o), Catch::Contains("feedback"));
 }
+
+}  // namespace rcnav_test_engine_runner

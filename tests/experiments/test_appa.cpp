@@ -20,6 +20,9 @@
 #include "rcnav/sims/epuck/model.hpp"
 #include "rcnav/sims/epuck/worlds.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_appa {
+
 using namespace rcnav::experiments;
 using namespace rcnav::experiments::appa;
 namespace fs = std::filesystem;
@@ -251,3 +254,5 @@ TEST_CASE("appA configs fail with the key named", "[appa]") {
   REQUIRE_THROWS_WITH(run_tiny("appA.rl", {"learning.epsilon_ends=[100, 50, 300, 400, 500, 600, 700, 800]"}),
                       Catch::Contains("learning.epsilon_ends"));
 }
+
+}  // namespace rcnav_test_experiments_appa

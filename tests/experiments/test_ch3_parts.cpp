@@ -12,6 +12,9 @@
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_ch3_parts {
+
 using namespace rcnav;
 using namespace rcnav::experiments;
 using namespace rcnav::experiments::ch3;
@@ -132,3 +135,5 @@ TEST_CASE("inputs are distance, colour, then the selector", "[ch3][parts]") {
   REQUIRE(ms.mean == 2.0);
   REQUIRE(ms.std == Approx(1.0));
 }
+
+}  // namespace rcnav_test_experiments_ch3_parts

@@ -10,6 +10,9 @@
 #include "rcnav/kernels/error.hpp"
 #include "temp_paths.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_ch3_recna {
+
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
 
@@ -117,3 +120,5 @@ TEST_CASE("ch3.recna rejects bad settings with the key in the message", "[ch3][r
   fails("world.train=nowhere", "nowhere");
   REQUIRE_THROWS_AS(make_config(e, Protocol::Full, {"reservoir.sise=3"}), rcnav::InvalidArgument);
 }
+
+}  // namespace rcnav_test_experiments_ch3_recna

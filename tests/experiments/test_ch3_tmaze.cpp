@@ -10,6 +10,9 @@
 #include "rcnav/kernels/error.hpp"
 #include "temp_paths.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_ch3_tmaze {
+
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
 
@@ -63,3 +66,5 @@ TEST_CASE("ch3.tmaze rejects bad settings with the key in the message", "[ch3][t
   fails("robot.test_noise=[2.0]", "robot.test_noise");
   fails("robot.sensors=[]", "robot.sensors");
 }
+
+}  // namespace rcnav_test_experiments_ch3_tmaze

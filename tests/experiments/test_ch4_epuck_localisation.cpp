@@ -17,6 +17,9 @@
 #include "rcnav/kernels/random.hpp"
 #include "experiment_runs.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_ch4_epuck_localisation {
+
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
 using rcnav::Index;
@@ -154,3 +157,5 @@ TEST_CASE("bad E2 configs fail with clear errors", "[ch4][epuck]") {
   REQUIRE_THROWS_WITH(run_tiny("ch4.loc.E2", {"protocol.folds=1"}), Catch::Contains("protocol.folds"));
   REQUIRE_THROWS_WITH(run_tiny("ch4.loc.E2", {"robot.variant=\"epuck9\""}), Catch::Contains("robot.variant"));
 }
+
+}  // namespace rcnav_test_experiments_ch4_epuck_localisation

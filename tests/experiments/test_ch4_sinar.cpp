@@ -18,6 +18,9 @@
 #include "experiment_runs.hpp"
 #include "ring_world.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_ch4_sinar {
+
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
 using rcnav::test::row_named;
@@ -251,3 +254,5 @@ TEST_CASE("kidnap recovery: steps and locations passed, none when correct from t
   CHECK(never.steps == -1);
   CHECK(never.end == 8);
 }
+
+}  // namespace rcnav_test_experiments_ch4_sinar

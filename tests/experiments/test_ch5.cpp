@@ -19,6 +19,9 @@
 #include "rcnav/sims/rollout.hpp"
 #include "experiment_runs.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_ch5 {
+
 using namespace rcnav::experiments;
 using namespace rcnav::experiments::ch5;
 namespace fs = std::filesystem;
@@ -268,3 +271,5 @@ TEST_CASE("ch5 configs fail with one-line errors naming the key", "[ch5]") {
   REQUIRE_THROWS_WITH(run_tiny("ch5.hrc.E4", {"world.map=\"E1\""}), Catch::Contains("world.map"));
   REQUIRE_THROWS_WITH(run_tiny("ch5.hrc.E4", {"routes.count=0"}), Catch::Contains("routes.count"));
 }
+
+}  // namespace rcnav_test_experiments_ch5

@@ -17,6 +17,9 @@
 #include "experiment_runs.hpp"
 #include "ring_world.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_ch6 {
+
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
 using rcnav::test::row_named;
@@ -158,3 +161,5 @@ TEST_CASE("bad chapter 6 configs fail with clear errors", "[ch6]") {
   REQUIRE_THROWS_WITH(run_tiny("ch6.faulttol.S5", {"faults.runs=0"}), Catch::Contains("faults.runs"));
   REQUIRE_THROWS_WITH(run_tiny("ch6.path.S4", {"reservoir.feedback=false"}), Catch::Contains("feedback"));
 }
+
+}  // namespace rcnav_test_experiments_ch6

@@ -18,6 +18,9 @@
 #include "experiment_runs.hpp"
 #include "ring_world.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_ch7 {
+
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
 using rcnav::test::row_named;
@@ -169,3 +172,4 @@ TEST_CASE("the RC-SFA-ICA pipeline localises from inputs that depend smoothly on
   CHECK(away.test_unvisited == Approx(5000.0 / 5002.0));
 }
 
+}  // namespace rcnav_test_experiments_ch7

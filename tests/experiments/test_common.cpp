@@ -16,6 +16,9 @@
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_common {
+
 using namespace rcnav;
 using namespace rcnav::experiments;
 
@@ -146,7 +149,7 @@ TEST_CASE("catalogue experiments take their chapter, text and config from the ca
   CHECK_THROWS_AS(Toy("appA.rl.braitenberg"), InvalidArgument);  // in the catalogue, but no config yet
 }
 
-TEST_CASE("the percent view of a cross-validation; the held-out split is its last fold", "[common]") {
+TEST_CASE("the percent view of a cross-validation, and the held-out split is its last fold", "[common]") {
   Rng rng(3);
   const Index T = 1200;
   MatrixXd u(T, 2);
@@ -182,3 +185,5 @@ TEST_CASE("the percent view of a cross-validation; the held-out split is its las
   // Fold rows at the original rate: the last fold ends at the series end, folds tile.
   for (std::size_t k = 1; k < all.folds.size(); ++k) CHECK(all.folds[k].test.begin == all.folds[k - 1].test.end);
 }
+
+}  // namespace rcnav_test_experiments_common

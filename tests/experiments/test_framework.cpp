@@ -19,6 +19,9 @@
 #include "rcnav/kernels/threading.hpp"
 #include "temp_paths.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_framework {
+
 using namespace rcnav::experiments;
 namespace fs = std::filesystem;
 
@@ -97,7 +100,7 @@ TEST_CASE("config overrides change known keys and reject unknown ones", "[config
   REQUIRE_THROWS_WITH(c.number_in("model.scale", 0.0, 1.0), Catch::Contains("outside [0, 1]"));
 }
 
-TEST_CASE("the quick protocol applies the [quick] table", "[config]") {
+TEST_CASE("the quick protocol applies the quick table", "[config]") {
   ToyExperiment toy;
   REQUIRE(make_config(toy, Protocol::Quick, {}).integer("protocol.reservoirs") == 2);
   REQUIRE(make_config(toy, Protocol::Full, {}).integer("protocol.reservoirs") == 4);
@@ -286,3 +289,5 @@ TEST_CASE("the report lists every run with its rows and claim verdicts", "[repro
   REQUIRE(md.find("## test.toy") != std::string::npos);
   REQUIRE(md.find("| value exceeds size | PASS |") != std::string::npos);
 }
+
+}  // namespace rcnav_test_experiments_framework

@@ -14,6 +14,9 @@
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/kernels/threading.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_fastica {
+
 using namespace rcnav;
 using namespace rcnav::kernels;
 
@@ -115,7 +118,7 @@ TEST_CASE("FastICA reduces the dimension by PCA whitening", "[fastica]") {
   for (double c : matched_abs_corr(S, model.transform(X))) CHECK(c > 0.99);
 }
 
-TEST_CASE("FastICA: same seed same result, any thread count; seeds differ", "[fastica][threads]") {
+TEST_CASE("FastICA: same seed same result, any thread count, and seeds differ", "[fastica][threads]") {
   // More rows than kIcaChunkRows * kIcaGroups, so every group holds several chunks.
   const MatrixXd X = mix(sources(9000, 8), 4, 9);
   for (auto dec : {IcaDecorrelation::symmetric, IcaDecorrelation::deflation}) {
@@ -214,3 +217,5 @@ TEST_CASE("FastICA rejects bad input and options", "[fastica][errors]") {
   const FastIcaModel model = fit_fastica(X, o);
   CHECK_THROWS_AS(model.transform(MatrixXd::Zero(2, 3)), InvalidArgument);
 }
+
+}  // namespace rcnav_test_kernels_fastica

@@ -20,6 +20,9 @@
 #include "rcnav/kernels/random.hpp"
 #include "temp_paths.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_npy {
+
 namespace fs = std::filesystem;
 using rcnav::InvalidArgument;
 using rcnav::IoError;
@@ -484,3 +487,5 @@ TEST_CASE("append_line_durably keeps a torn last line apart from the next record
   rcnav::append_line_durably(p, "{\"a\": 3}");
   CHECK(read_bytes(p) == "{\"a\": 1}\n{\"a\": 2, \"ro\n{\"a\": 3}\n");
 }
+
+}  // namespace rcnav_test_kernels_npy

@@ -17,6 +17,9 @@ namespace rcnav::detail {
 extern const bool omp_wait_policy_linked;
 }
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_omp_wait {
+
 namespace {
 
 std::string env_or(const char* name, const char* fallback) {
@@ -53,3 +56,5 @@ TEST_CASE("executables get short-spin OpenMP waits unless the user chose a polic
   CHECK(probe("GOMP_SPINCOUNT=300000") == "300000 unset");
   CHECK(probe("RCNAV_OMP_WAIT=keep") == "unset unset");
 }
+
+}  // namespace rcnav_test_kernels_omp_wait

@@ -4,6 +4,9 @@
 
 #include "rcnav/kernels/random.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_random {
+
 using rcnav::Rng;
 
 TEST_CASE("same seed gives the same stream, different seeds differ", "[random]") {
@@ -55,3 +58,5 @@ TEST_CASE("derived seeds depend on every path element and its order", "[random]"
   REQUIRE(derive_seed(1, {2, 3}) == derive_seed(1, {2, 3}));
   REQUIRE(rcnav::hash_name("ch3.recna") != rcnav::hash_name("ch3.tmaze"));
 }
+
+}  // namespace rcnav_test_kernels_random

@@ -20,6 +20,9 @@
 #include "rcnav/kernels/resample.hpp"
 #include "rcnav/kernels/threading.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_resample {
+
 using namespace rcnav;
 using namespace rcnav::kernels;
 
@@ -328,3 +331,5 @@ TEST_CASE("nearest_row_begin delimits the original rows upsample_nearest gives e
     }
   }
 }
+
+}  // namespace rcnav_test_kernels_resample

@@ -12,6 +12,9 @@
 #include "rcnav/kernels/reservoir_matrix.hpp"
 #include "rcnav/kernels/threading.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_reservoir_matrix {
+
 using rcnav::Index;
 using rcnav::MatrixXd;
 using rcnav::Rng;
@@ -241,3 +244,5 @@ TEST_CASE("empty matrices and bad shapes", "[reservoir_matrix]") {
   const auto S = ReservoirMatrix<double>::from_dense(square);
   CHECK_THROWS_WITH(S.apply(square, square), Catch::Contains("alias"));
 }
+
+}  // namespace rcnav_test_kernels_reservoir_matrix

@@ -13,6 +13,9 @@
 #include "rcnav/kernels/reservoir_step.hpp"
 #include "rcnav/kernels/threading.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_reservoir_step {
+
 using rcnav::Index;
 using rcnav::MatrixX;
 using rcnav::MatrixXd;
@@ -490,3 +493,5 @@ TEST_CASE("harvest validates its sequences", "[validate][harvest]") {
   bad_op.leak[0] = 2.0;
   CHECK_THROWS_WITH(harvest<double>(bad_op, inputs, teacher, states), Catch::Contains("leak"));
 }
+
+}  // namespace rcnav_test_kernels_reservoir_step

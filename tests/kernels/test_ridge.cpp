@@ -16,6 +16,9 @@
 #include "rcnav/kernels/threading.hpp"
 #include "random_data.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_ridge {
+
 using namespace rcnav;
 using namespace rcnav::kernels;
 using rcnav::test::random_normal_matrix;
@@ -473,3 +476,5 @@ TEST_CASE("singular messages name the column through column_name", "[ridge][sing
     REQUIRE(std::string(e.what()).find("column 2, state 2, depends") != std::string::npos);
   }
 }
+
+}  // namespace rcnav_test_kernels_ridge

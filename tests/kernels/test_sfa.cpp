@@ -15,6 +15,9 @@
 #include "rcnav/kernels/threading.hpp"
 #include "random_data.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_sfa {
+
 using namespace rcnav;
 using namespace rcnav::kernels;
 using rcnav::test::random_normal_matrix;
@@ -269,3 +272,5 @@ TEST_CASE("A rebuilt SfaModel transforms like the trained one", "[sfa]") {
   REQUIRE(Xlong.rows() * 2 * 8 >= 4 * (1 << 21));
   CHECK((copy.transform(Xlong) - long_expected).cwiseAbs().maxCoeff() < 1e-10);
 }
+
+}  // namespace rcnav_test_kernels_sfa

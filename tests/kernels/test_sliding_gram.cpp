@@ -22,6 +22,9 @@
 #include "rcnav/kernels/threading.hpp"
 #pragma GCC diagnostic pop
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_sliding_gram {
+
 using namespace rcnav;
 using namespace rcnav::kernels;
 using rcnav::test::random_normal_matrix;
@@ -314,3 +317,5 @@ TEST_CASE("bad input to the sliding window is rejected with the window unchanged
   CHECK(w.pushed() == 3);
   CHECK(w.gram().xtx() == before);
 }
+
+}  // namespace rcnav_test_kernels_sliding_gram

@@ -17,6 +17,9 @@
 #include "rcnav/kernels/spectral.hpp"
 #include "rcnav/kernels/threading.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_kernels_spectral {
+
 using namespace rcnav;
 using namespace rcnav::kernels;
 
@@ -170,3 +173,5 @@ TEST_CASE("degenerate and invalid input", "[spectral][errors]") {
   bad.exact_up_to = -1;
   REQUIRE_THROWS_AS(spectral_radius(random_matrix(5, 16), bad), InvalidArgument);
 }
+
+}  // namespace rcnav_test_kernels_spectral

@@ -10,6 +10,9 @@
 #include "rcnav/sims/map.hpp"
 #include "rcnav/sims/world.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_dynamics {
+
 using namespace rcnav::sims;
 
 namespace {
@@ -168,3 +171,5 @@ TEST_CASE("location and room labels", "[sims][dynamics]") {
   REQUIRE(g->location_index(2) == 1);
   REQUIRE(g->location_index(9) == -1);
 }
+
+}  // namespace rcnav_test_sims_dynamics

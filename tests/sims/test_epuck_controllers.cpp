@@ -16,6 +16,9 @@
 #include "rcnav/sims/epuck/waypoint.hpp"
 #include "rcnav/sims/epuck/worlds.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_epuck_controllers {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::epuck;
 
@@ -270,3 +273,5 @@ TEST_CASE("start poses of the arena are drawn in the start box heading south", "
   CHECK(hi - lo > 1.0);
   CHECK_THROWS_AS(sample_start(w.map(), "nowhere", -90, 1.2, rng), rcnav::InvalidArgument);
 }
+
+}  // namespace rcnav_test_sims_epuck_controllers

@@ -8,6 +8,9 @@
 #include "rcnav/sims/epuck/drive.hpp"
 #include "rcnav/sims/epuck/model.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_epuck_drive {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::epuck;
 
@@ -120,3 +123,5 @@ TEST_CASE("invalid models name the field", "[epuck][drive]") {
   m.sensors[0].offset = {10, 0};
   CHECK_THROWS_AS(m.validate(), rcnav::InvalidArgument);
 }
+
+}  // namespace rcnav_test_sims_epuck_drive

@@ -10,6 +10,9 @@
 #include "rcnav/sims/epuck/sim.hpp"
 #include "rcnav/sims/map.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_epuck_motion {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::epuck;
 
@@ -177,3 +180,5 @@ TEST_CASE("holding, teleporting and resetting", "[epuck][motion]") {
   CHECK(sim.steps() == 0);
   CHECK(sim.true_pose().x == 60);
 }
+
+}  // namespace rcnav_test_sims_epuck_motion

@@ -18,6 +18,9 @@
 #include "rcnav/sims/rollout.hpp"
 #include "temp_paths.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_epuck_rollout {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::epuck;
 
@@ -143,3 +146,5 @@ TEST_CASE("recordings export wheel speeds and previous rooms", "[epuck][rollout]
   for (double x : d.data) CHECK((x >= 0 && x <= 1));
   std::filesystem::remove_all(dir);
 }
+
+}  // namespace rcnav_test_sims_epuck_rollout

@@ -9,6 +9,9 @@
 #include "rcnav/sims/epuck/sim.hpp"
 #include "rcnav/sims/map.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_epuck_sensors {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::epuck;
 
@@ -189,3 +192,5 @@ TEST_CASE("a body pressed into a wall reads 0, not the far side", "[epuck][senso
   CHECK(sim.sense().distance[7] < 0.01);
   CHECK(worst > 0.9);
 }
+
+}  // namespace rcnav_test_sims_epuck_sensors

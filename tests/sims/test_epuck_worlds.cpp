@@ -12,6 +12,9 @@
 #include "rcnav/sims/epuck/sim.hpp"
 #include "rcnav/sims/epuck/worlds.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_epuck_worlds {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::epuck;
 using Catch::Contains;
@@ -227,3 +230,5 @@ TEST_CASE("the e-puck rejects worlds it cannot simulate", "[epuck][worlds]") {
   const EpuckWorld e5 = world("E5");
   CHECK_THROWS_WITH(EpuckSim(e5.geometry, EpuckOptions{}, 1, {1, 1, 0}), Contains("overlaps"));
 }
+
+}  // namespace rcnav_test_sims_epuck_worlds

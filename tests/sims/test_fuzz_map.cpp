@@ -12,6 +12,9 @@
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/sims/map.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_fuzz_map {
+
 TEST_CASE("fuzzed map TOML is read or refused with a one-line message", "[sims][fuzz]") {
   std::vector<std::string> seeds;
   for (const char* name : {"S3", "S4", "E2"}) {
@@ -40,3 +43,5 @@ TEST_CASE("fuzzed map TOML is read or refused with a one-line message", "[sims][
   CHECK(refused > 0);
   CHECK(accepted > 0);
 }
+
+}  // namespace rcnav_test_sims_fuzz_map

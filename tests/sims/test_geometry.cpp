@@ -9,6 +9,9 @@
 #include "rcnav/sims/geometry.hpp"
 #include "rcnav/sims/segment_grid.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_geometry {
+
 using namespace rcnav::sims;
 
 TEST_CASE("ray against a wall at a known distance and angle", "[sims][geometry]") {
@@ -43,7 +46,7 @@ TEST_CASE("distances between points and segments", "[sims][geometry]") {
   REQUIRE(segment_segment_distance(s, {{3, 2}, {7, 5}}) == Approx(2.0));
 }
 
-TEST_CASE("angles wrap into (-pi, pi]", "[sims][geometry]") {
+TEST_CASE("angles wrap into -pi (excluded) to pi", "[sims][geometry]") {
   REQUIRE(wrap_angle(3 * std::numbers::pi) == Approx(std::numbers::pi));
   REQUIRE(wrap_angle(-std::numbers::pi) == Approx(std::numbers::pi));
   REQUIRE(wrap_angle(deg2rad(370)) == Approx(deg2rad(10)));
@@ -107,3 +110,5 @@ TEST_CASE("the grid finds exactly what testing every segment finds", "[sims][geo
     }
   }
 }
+
+}  // namespace rcnav_test_sims_geometry

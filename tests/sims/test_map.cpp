@@ -7,6 +7,9 @@
 #include "rcnav/sims/map.hpp"
 #include "rcnav/sims/world.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_map {
+
 using namespace rcnav::sims;
 using Catch::Matchers::Contains;
 
@@ -171,3 +174,5 @@ TEST_CASE("every shipped world loads and matches the thesis facts", "[sims][map]
     }
   }
 }
+
+}  // namespace rcnav_test_sims_map

@@ -10,6 +10,9 @@
 #include "rcnav/sims/sinar/navigator.hpp"
 #include "rcnav/sims/sinar/robot.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_navigator {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::sinar;
 
@@ -102,3 +105,5 @@ TEST_CASE("a shared cache changes no trajectory", "[sims][navigator]") {
   REQUIRE(a == b);
   REQUIRE(a == c);
 }
+
+}  // namespace rcnav_test_sims_navigator

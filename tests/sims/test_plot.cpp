@@ -11,6 +11,9 @@
 #include "rcnav/sims/sinar/reactive.hpp"
 #include "rcnav/sims/sinar/robot.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_plot {
+
 using namespace rcnav::sims;
 
 namespace {
@@ -58,3 +61,5 @@ TEST_CASE("an occupancy grid circles wrong predictions only", "[sims][plot]") {
   REQUIRE_THROWS_WITH(occupancy_svg(m, truth, bad), Catch::Matchers::Contains("label 99"));
   REQUIRE_THROWS_AS(occupancy_svg(m, truth, std::vector<int>{1}), rcnav::InvalidArgument);
 }
+
+}  // namespace rcnav_test_sims_plot

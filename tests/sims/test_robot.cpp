@@ -10,6 +10,9 @@
 #include "rcnav/sims/rollout.hpp"
 #include "rcnav/sims/sinar/robot.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_robot {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::sinar;
 using Catch::Matchers::Contains;
@@ -186,3 +189,5 @@ TEST_CASE("capture and respawn rules", "[sims][robot]") {
     REQUIRE(w.visible_targets() == 1);
   }
 }
+
+}  // namespace rcnav_test_sims_robot

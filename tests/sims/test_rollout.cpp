@@ -16,6 +16,9 @@
 #include "rcnav/sims/sinar/robot.hpp"
 #include "temp_paths.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_rollout {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::sinar;
 
@@ -98,7 +101,7 @@ TEST_CASE("scripts teleport, hold and switch the behaviour input", "[sims][rollo
   REQUIRE_THROWS_WITH(run_rollout(other, straight, ro, bad), Catch::Matchers::Contains("overlaps"));
 }
 
-TEST_CASE("a stop condition ends a run; in a batch the others go on", "[sims][rollout]") {
+TEST_CASE("a stop condition ends a run, and in a batch the others go on", "[sims][rollout]") {
   auto g = s1();
   SinarSim a(g, sinar1(), 1), b(g, sinar1(), 2);
   std::vector<RobotSim*> ptrs{&a, &b};
@@ -145,3 +148,5 @@ TEST_CASE("recordings export as .npy and CSV", "[sims][rollout]") {
   REQUIRE(both.pose_at(25).x == rec.pose_at(0).x);
   std::filesystem::remove_all(dir);
 }
+
+}  // namespace rcnav_test_sims_rollout

@@ -10,6 +10,9 @@
 #include "rcnav/sims/sensors.hpp"
 #include "rcnav/sims/sinar/robot.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_sensors {
+
 using namespace rcnav::sims;
 
 namespace {
@@ -119,7 +122,7 @@ TEST_CASE("colour codes are evenly spaced and decode to their class", "[sims][se
   REQUIRE_FALSE(parse_colour("green").has_value());
 }
 
-TEST_CASE("sensor noise has the requested std and keeps readings in [0, 1]", "[sims][sensors]") {
+TEST_CASE("sensor noise has the requested std and keeps readings between 0 and 1", "[sims][sensors]") {
   World w(room(), 1);
   const auto fan = RaySensorArray::fan(1, 10, 300);
   rcnav::Rng rng(9);
@@ -162,3 +165,5 @@ TEST_CASE("robot presets follow Table B.1", "[sims][sensors]") {
   bad.range = -1;
   REQUIRE_THROWS_WITH(bad.validate(), Catch::Matchers::Contains("range"));
 }
+
+}  // namespace rcnav_test_sims_sensors

@@ -9,6 +9,9 @@
 #include "rcnav/sims/sinar/robot.hpp"
 #include "rcnav/sims/sinar/tmaze.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_tmaze {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::sinar;
 
@@ -104,3 +107,5 @@ TEST_CASE("an episode holds still for the warm-up and shows one sign", "[sims][t
   REQUIRE_FALSE(tmaze_success(layout, Side::Left, {300, 0}));
   REQUIRE(tmaze_success(layout, Side::Left, {299.9, 0}));
 }
+
+}  // namespace rcnav_test_sims_tmaze

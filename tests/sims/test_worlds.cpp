@@ -12,6 +12,9 @@
 #include "rcnav/sims/sinar/reactive.hpp"
 #include "rcnav/sims/sinar/robot.hpp"
 
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_sims_worlds {
+
 using namespace rcnav::sims;
 using namespace rcnav::sims::sinar;
 
@@ -253,3 +256,5 @@ TEST_CASE("S7: four-fold symmetric layout, 29 locations, 27->26 looks like 22->2
     REQUIRE(unmatched > 0);
   }
 }
+
+}  // namespace rcnav_test_sims_worlds
