@@ -214,20 +214,25 @@ TEST_CASE("(2.10) equals (2.13) with W~ = aW + (1-a)I, W~in = aWin", "[step]") {
   }
 }
 
-TEMPLATE_TEST_CASE("a batch of B columns equals B single-column steps", "[step]", float, double) {
+TEMPLATE_TEST_CASE("a batch of B columns equals B single-column steps bit for bit", "[step]", float, double) {
   using T = TestType;
-  const Index n = 70, n_i = 5, n_o = 3, B = 11;
-  for (Storage storage : {Storage::Dense, Storage::Sparse}) {
-    const Parts p = random_parts(n, n_i, n_o, 0.2, true, LeakForm::After, 31);
-    const auto op = make_operator<T>(p, storage);
-    const MatrixX<T> X = random_block<T>(n, B, 1), U = random_block<T>(n_i, B, 2), Y = random_block<T>(n_o, B, 3);
-    MatrixX<T> Xn(n, B), xn(n, 1);
-    StepWorkspace<T> ws;
-    reservoir_step<T>(op, X, U, Y, Xn, ws);
-    StepWorkspace<T> ws1;
-    for (Index b = 0; b < B; ++b) {
-      reservoir_step<T>(op, X.col(b), U.col(b), Y.col(b), xn, ws1);
-      CHECK(max_abs<T>(xn.col(0) - Xn.col(b)) <= (std::is_same_v<T, double> ? 1e-12 : 1e-6));
+  // n_i = 11 and 19: narrow dense input matrices (the HRC's modules), whose single-column
+  // gather once rounded differently from the batched broadcast.
+  const Index n = 70, n_o = 3, B = 11;
+  for (const Index n_i : {Index{5}, Index{11}, Index{19}}) {
+    for (Storage storage : {Storage::Dense, Storage::Sparse}) {
+      const Parts p = random_parts(n, n_i, n_o, 0.2, true, LeakForm::After, 31);
+      const auto op = make_operator<T>(p, storage);
+      const MatrixX<T> X = random_block<T>(n, B, 1), U = random_block<T>(n_i, B, 2), Y = random_block<T>(n_o, B, 3);
+      MatrixX<T> Xn(n, B), xn(n, 1);
+      StepWorkspace<T> ws;
+      reservoir_step<T>(op, X, U, Y, Xn, ws);
+      StepWorkspace<T> ws1;
+      for (Index b = 0; b < B; ++b) {
+        reservoir_step<T>(op, X.col(b), U.col(b), Y.col(b), xn, ws1);
+        INFO("n_i " << n_i << ", column " << b << ", sparse " << (storage == Storage::Sparse));
+        CHECK(max_abs<T>(xn.col(0) - Xn.col(b)) == T(0));
+      }
     }
   }
 }

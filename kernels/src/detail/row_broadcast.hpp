@@ -48,9 +48,9 @@ void gather_rows(const Rows& A, std::ptrdiff_t r0, std::ptrdiff_t r1, const T* X
       T s = 0;
       if constexpr (Rows::kDense) {
         const T* w = A.values + e0;
-        for (std::ptrdiff_t k = 0; k < e1 - e0; ++k) s += w[k] * x[k];
+        for (std::ptrdiff_t k = 0; k < e1 - e0; ++k) s = multiply_add(w[k], x[k], s);
       } else {
-        for (std::ptrdiff_t e = e0; e < e1; ++e) s += A.values[e] * x[A.column(e)];
+        for (std::ptrdiff_t e = e0; e < e1; ++e) s = multiply_add(A.values[e], x[A.column(e)], s);
       }
       T& y = Y[i + j * ldy];
       y = accumulate ? y + s : s;

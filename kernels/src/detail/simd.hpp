@@ -7,6 +7,7 @@
 //
 // Determinism: kernels compute every output element with the same lane arithmetic whatever
 // its position, block or thread. Tails use zero-padded partial loads, not a scalar path.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -50,6 +51,20 @@ template <class T>
 using IVec = typename Simd<T>::I;
 template <class T>
 inline constexpr int kLanes = Simd<T>::L;
+
+// s + a * b rounded as the vector kernels round `acc += w * x`: one fused multiply-add where
+// the target has FMA (GCC contracts the vector expression there), else a multiply and an add.
+// Spelled out for scalar loops because GCC may vectorise their products on their own and then
+// add them unfused: the single-column gather then rounded differently from the batched
+// broadcast (narrow dense Win, 11 inputs: 715 of 2,000 outputs differed in the last bit).
+template <class T>
+inline T multiply_add(T a, T b, T s) noexcept {
+#if defined(__FMA__)
+  return std::fma(a, b, s);
+#else
+  return s + a * b;
+#endif
+}
 
 // Unaligned full load / store.
 template <class T>
