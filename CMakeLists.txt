@@ -31,9 +31,6 @@ add_subdirectory(engine)
 if(NOT RCNAV_ENGINE_ONLY)
   add_subdirectory(sims)
   add_subdirectory(experiments)
-  # experiments' public headers (result.hpp, sweep.hpp) include nlohmann/json.hpp, which the
-  # engine no longer passes on.
-  target_link_libraries(rcnav_experiments PUBLIC nlohmann_json::nlohmann_json)
 endif()
 
 if(RCNAV_BUILD_BENCH)

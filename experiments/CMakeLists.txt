@@ -4,8 +4,10 @@ set(_exp_deps rcnav::engine)
 if(TARGET rcnav_sims)
   list(APPEND _exp_deps rcnav::sims)
 endif()
-rcnav_add_library(experiments PUBLIC_DEPS ${_exp_deps} tomlplusplus::tomlplusplus
-  PRIVATE_DEPS fmt::fmt TBB::tbb)
+# toml++ is private: Config keeps it out of its header. The public headers declare nlohmann's
+# JSON type only (json_fwd.hpp); sources that use JSON values include json.hpp themselves.
+rcnav_add_library(experiments PUBLIC_DEPS ${_exp_deps} nlohmann_json::nlohmann_json
+  PRIVATE_DEPS tomlplusplus::tomlplusplus fmt::fmt TBB::tbb)
 target_include_directories(rcnav_experiments PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 # The default configs, compiled in so `rcnav run` works from any folder.

@@ -1,5 +1,6 @@
 // The experiment verbs: list, run, sweep, merge, reproduce (docs/cli.md).
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <memory>

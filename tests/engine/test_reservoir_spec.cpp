@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
 #include "rcnav/engine/reservoir_spec.hpp"
 #include "rcnav/engine/spec_json.hpp"
 #include "rcnav/kernels/error.hpp"

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "appa/arena_environment.hpp"
 #include "appa/goal_rates.hpp"
 #include "appa/rl_setup.hpp"
@@ -205,7 +206,7 @@ TEST_CASE("appA.rl runs end to end: goal rates, the cued-goal share, PCA, figure
   CHECK(s.result.claims[1].text == "the final policy follows the stimulus");
   for (const auto& f : s.result.figures) CHECK(fs::file_size(s.out_dir / f.file) > 200);
   CHECK(s.result.figures.size() >= 4);
-  const auto& d = s.result.details;
+  const auto& d = s.result.details();
   CHECK(d["critic_memory"] == "reservoir");
   CHECK(d["timesteps_per_run"].get<int>() == 800);
   CHECK(d["timing"]["timesteps"].get<int>() == 1600);
@@ -219,13 +220,13 @@ TEST_CASE("appA.rl runs end to end: goal rates, the cued-goal share, PCA, figure
 
 TEST_CASE("appA.rl.nomem runs end to end with Wrr = 0 and its own claims", "[appa]") {
   const auto s = run_tiny("appA.rl.nomem");
-  CHECK(s.result.details["critic_memory"] == "no_recurrence");
+  CHECK(s.result.details()["critic_memory"] == "no_recurrence");
   REQUIRE(s.result.claims.size() == 2);
   CHECK(s.result.claims[0].text == "without memory the task is not learned");
   CHECK(s.result.claims[1].text == "without memory the robot prefers one side");
   CHECK(row_named(s, "final policy, cue left").n == 2);
   const auto f = run_tiny("appA.rl.nomem", {"critic.memory=\"feedforward\""});
-  CHECK(f.result.details["critic_memory"] == "feedforward");
+  CHECK(f.result.details()["critic_memory"] == "feedforward");
 }
 
 TEST_CASE("appA.rl results do not depend on the thread count", "[appa]") {
@@ -240,8 +241,8 @@ TEST_CASE("appA.rl results do not depend on the thread count", "[appa]") {
     const double a = one.result.rows[k].rcnav_mean, b = two.result.rows[k].rcnav_mean;
     CHECK(((std::isnan(a) && std::isnan(b)) || a == b));
   }
-  CHECK(one.result.details["runs"] == two.result.details["runs"]);
-  CHECK(one.result.details["left_last"] == two.result.details["left_last"]);
+  CHECK(one.result.details()["runs"] == two.result.details()["runs"]);
+  CHECK(one.result.details()["left_last"] == two.result.details()["left_last"]);
 }
 
 TEST_CASE("appA configs fail with the key named", "[appa]") {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
@@ -75,7 +76,7 @@ TEST_CASE("ch3.recna runs end to end on a tiny configuration", "[ch3][recna]") {
   REQUIRE(teachers->n == 2);
   REQUIRE(teachers->rcnav_mean >= 0.0);
   REQUIRE(teachers->rcnav_mean <= 100.0);
-  REQUIRE(r.details["teacher_reference"]["S1"].size() == 2);
+  REQUIRE(r.details()["teacher_reference"]["S1"].size() == 2);
 
   // Claims: collisions, baseline, generalisation, sub-spaces, smoothness.
   REQUIRE(r.claims.size() >= 4);
@@ -88,8 +89,8 @@ TEST_CASE("ch3.recna runs end to end on a tiny configuration", "[ch3][recna]") {
     REQUIRE(fs::file_size(dir / f.file) > 100);
   }
   // Per-run details, with three judged periods per run (switches at 200 and 400 -> 2 periods).
-  REQUIRE(r.details["runs"].size() == 4);
-  REQUIRE(r.details["runs"][0]["S1"]["periods"].size() == 2);
+  REQUIRE(r.details()["runs"].size() == 4);
+  REQUIRE(r.details()["runs"][0]["S1"]["periods"].size() == 2);
 }
 
 TEST_CASE("ch3.recna gives the same numbers for the same seed", "[ch3][recna]") {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
@@ -49,8 +50,8 @@ TEST_CASE("ch3.tmaze runs end to end on a tiny configuration", "[ch3][tmaze]") {
   REQUIRE(r.claims[1].text == "the longer T-maze is harder");
   REQUIRE(r.figures.size() == 4);
   for (const auto& f : r.figures) REQUIRE(fs::exists(dir / f.file));
-  REQUIRE(r.details["conditions"].size() == 4);
-  REQUIRE(r.details["conditions"][0]["driver_steps"].size() == 4);
+  REQUIRE(r.details()["conditions"].size() == 4);
+  REQUIRE(r.details()["conditions"][0]["driver_steps"].size() == 4);
 }
 
 TEST_CASE("ch3.tmaze rejects bad settings with the key in the message", "[ch3][tmaze]") {

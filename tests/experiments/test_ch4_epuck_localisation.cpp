@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "common/protocol.hpp"
 #include "common/classification_task.hpp"
 #include "rcnav/experiments/registry.hpp"
@@ -67,10 +68,10 @@ TEST_CASE("ch4.loc.E2 runs end to end in E2 and compares no leak with 3 leak poo
   REQUIRE(s.result.figures.size() == 2);
   REQUIRE(s.result.claims.size() == 1);
   // Every step has a location label (the nearest of the 30 points).
-  REQUIRE(s.result.details["location_steps"].size() == 30);
-  REQUIRE(sum_of_counts(s.result.details["location_steps"]) == 9000);
-  REQUIRE(s.result.details["inputs"].get<int>() == 10);  // 8 sensors + 2 wheel speeds
-  REQUIRE(s.result.details["run"]["collisions"].get<int>() == 0);  // the waypoint follower keeps off the walls
+  REQUIRE(s.result.details()["location_steps"].size() == 30);
+  REQUIRE(sum_of_counts(s.result.details()["location_steps"]) == 9000);
+  REQUIRE(s.result.details()["inputs"].get<int>() == 10);  // 8 sensors + 2 wheel speeds
+  REQUIRE(s.result.details()["run"]["collisions"].get<int>() == 0);  // the waypoint follower keeps off the walls
 }
 
 TEST_CASE("ch4.room.E2 gives the per-room rates of Table 4.8 and checks where the errors fall", "[ch4][epuck]") {
@@ -84,7 +85,7 @@ TEST_CASE("ch4.room.E2 gives the per-room rates of Table 4.8 and checks where th
   REQUIRE(s.result.figures.size() == 1);
   REQUIRE(s.result.claims.size() == 1);
   REQUIRE(s.result.claims[0].text == "most room errors fall at room transitions (E2)");
-  REQUIRE(sum_of_counts(s.result.details["room_steps"]) == 9000);
+  REQUIRE(sum_of_counts(s.result.details()["room_steps"]) == 9000);
 }
 
 TEST_CASE("ch4.loc.E3 and ch4.room.E3 run the wall-following real e-puck stand-in on its 8 sensors", "[ch4][epuck]") {
@@ -92,15 +93,15 @@ TEST_CASE("ch4.loc.E3 and ch4.room.E3 run the wall-following real e-puck stand-i
   const auto loc = run_tiny("ch4.loc.E3", e3);
   check_common(loc);
   REQUIRE(row_named(loc, "test CR (leak yes(3), 3 pools, leak 0.005/0.01/0.2)").thesis.value() == Approx(83.3));
-  REQUIRE(loc.result.details["location_steps"].size() == 34);
-  REQUIRE(sum_of_counts(loc.result.details["location_steps"]) == 3000);
-  REQUIRE(loc.result.details["run"]["side_switches"].get<int>() >= 0);
+  REQUIRE(loc.result.details()["location_steps"].size() == 34);
+  REQUIRE(sum_of_counts(loc.result.details()["location_steps"]) == 3000);
+  REQUIRE(loc.result.details()["run"]["side_switches"].get<int>() >= 0);
   REQUIRE(loc.result.figures.size() == 1);  // Fig. 4.14
   const auto room = run_tiny("ch4.room.E3", e3);
   REQUIRE(row_named(room, "single-run test CR (Fig. 4.16").thesis.value() == Approx(98.1));
-  REQUIRE(room.result.details["room_steps"].size() == 4);
+  REQUIRE(room.result.details()["room_steps"].size() == 4);
   REQUIRE_FALSE(row_named(room, "test TP room 1").thesis.has_value());  // Table 4.8 gives none for E3
-  REQUIRE(loc.result.details["inputs"].get<int>() == 8);  // the 8 distance sensors alone (n_i = 8)
+  REQUIRE(loc.result.details()["inputs"].get<int>() == 8);  // the 8 distance sensors alone (n_i = 8)
   REQUIRE_THROWS_WITH(run_tiny("ch4.loc.E3", {"data.steps=3000", "controller.kind=\"drunk\""}),
                       Catch::Contains("controller.kind") && Catch::Contains("drunk"));
 }

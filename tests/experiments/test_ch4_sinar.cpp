@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
@@ -98,8 +99,8 @@ TEST_CASE("ch4.event.epuck runs end to end in E1 with the e-puck on ODE physics"
   REQUIRE(test.thesis.value() == Approx(92.3));
   REQUIRE(test.rcnav_mean > 50.0);  // "no event" dominates E1 as S3
   REQUIRE(row_named(s, "test TP event 4").n == 2);
-  REQUIRE(s.result.details["run"]["collisions"].get<int>() == 0);  // the waypoint follower keeps off the walls
-  REQUIRE(s.result.details["event_steps"].size() == 4);
+  REQUIRE(s.result.details()["run"]["collisions"].get<int>() == 0);  // the waypoint follower keeps off the walls
+  REQUIRE(s.result.details()["event_steps"].size() == 4);
   // The e-puck keys are checked.
   auto bad = [&](const std::string& kv) {
     auto with = o;
@@ -117,7 +118,7 @@ TEST_CASE("ch4.resample-vs-size gives one row per grid point and the plot", "[ch
   check_rows(s);
   REQUIRE(s.result.rows.size() == 4);
   REQUIRE_FALSE(s.result.claims.empty());
-  REQUIRE(s.result.details["grid"].size() == 4);
+  REQUIRE(s.result.details()["grid"].size() == 4);
 }
 
 TEST_CASE("ch4.event.epuck.dtsweep runs the Fig. 4.5 grid in E1 and reports the best d_t beside the thesis's",
@@ -131,7 +132,7 @@ TEST_CASE("ch4.event.epuck.dtsweep runs the Fig. 4.5 grid in E1 and reports the 
   REQUIRE(best.thesis.value() == Approx(15.0));
   const double b = best.rcnav_mean;
   REQUIRE((b == 5.0 || b == 15.0));
-  REQUIRE(s.result.details["best_downsample_largest_reservoir"] == static_cast<int>(b));
+  REQUIRE(s.result.details()["best_downsample_largest_reservoir"] == static_cast<int>(b));
   // The claims on reservoir size; no d_t beyond 30 in this grid, so no deterioration claim.
   REQUIRE(s.result.claims.size() == 2);
   REQUIRE(s.result.figures.at(0).file == "fig4_5_dtsweep_epuck.svg");
@@ -153,7 +154,7 @@ TEST_CASE("ch4.pose.S4 regresses the pose with output feedback", "[ch4]") {
   REQUIRE(cl.thesis.value() == Approx(0.025));
   WARN("tiny S4 free-run NMSE: teacher forcing " << r.rcnav_mean << ", closed loop " << cl.rcnav_mean);
   REQUIRE(s.result.figures.size() == 2);
-  REQUIRE(s.result.details["closed_loop_passes"] == 32);
+  REQUIRE(s.result.details()["closed_loop_passes"] == 32);
   // Without passes: the thesis's rows only.
   const auto plain = run_tiny("ch4.pose.S4", {"reservoir.downsample=5", "protocol.train_samples=400",
                                               "protocol.test_samples=100", "training.closed_loop_passes=0"});
@@ -171,7 +172,7 @@ TEST_CASE("ch4.loc.S6 compares leak and no leak with a claim", "[ch4]") {
   REQUIRE(s.result.claims.size() == 1);
   // The ring's 8 locations are easy: far above the 12.5 % of guessing.
   REQUIRE(row_named(s, "test CR (leak yes").rcnav_mean > 30.0);
-  REQUIRE(s.result.details["locations"] == 8);
+  REQUIRE(s.result.details()["locations"] == 8);
   // The cross-validated row equals the leak rows of a run that cross-validates everything.
   const auto& cv = row_named(s, "test CR over all 4 blocks");
   REQUIRE(cv.n == 2);
@@ -200,8 +201,8 @@ TEST_CASE("ch4.kidnap.S6 reports the recovery after each teleport", "[ch4]") {
                                             "kidnap.plot_after=200"});
   check_rows(s);
   REQUIRE(s.result.figures.size() == 2);
-  REQUIRE(s.result.details["kidnaps_reservoir0"].size() == 2);
-  REQUIRE(s.result.details["kidnaps_reservoir0"][0]["to"] == 3);
+  REQUIRE(s.result.details()["kidnaps_reservoir0"].size() == 2);
+  REQUIRE(s.result.details()["kidnaps_reservoir0"][0]["to"] == 3);
 }
 
 TEST_CASE("the navigator keeps capturing S6's targets, the explorer mostly wanders", "[ch4]") {

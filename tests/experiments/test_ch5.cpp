@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "ch5/hrc_parts.hpp"
 #include "common/graph_controller.hpp"
 #include "rcnav/engine/reservoir_graph.hpp"
@@ -85,10 +86,10 @@ TEST_CASE("ch5.hrc.E4 runs end to end: localisation, closed-loop routes, kidnapp
   REQUIRE(row_named(s, "route runs with a collision").thesis.value() == Approx(0.0));
   REQUIRE(row_named(s, "kidnapping: recovered").thesis.value() == Approx(100.0));
   REQUIRE(s.result.claims.size() == 4);  // shortest, collisions, kidnapping, transitions
-  REQUIRE(s.result.details["routes"].get<int>() == 3);
-  REQUIRE(s.result.details["route_list"][0].get<std::string>() == "1->2");
-  REQUIRE(s.result.details["route_list"][2].get<std::string>() == "2->1");
-  REQUIRE(s.result.details["areas"].size() == 4);  // 3 rooms + the corridor
+  REQUIRE(s.result.details()["routes"].get<int>() == 3);
+  REQUIRE(s.result.details()["route_list"][0].get<std::string>() == "1->2");
+  REQUIRE(s.result.details()["route_list"][2].get<std::string>() == "2->1");
+  REQUIRE(s.result.details()["areas"].size() == 4);  // 3 rooms + the corridor
   REQUIRE(s.result.figures.size() >= 3);           // Fig. 5.6(a), 5.7 current and previous
 }
 
@@ -98,9 +99,9 @@ TEST_CASE("ch5.hrc.E5 runs end to end over the 9 rooms and the goal rooms 1, 3, 
   REQUIRE(row_named(s, "localisation test CR, current room").thesis.value() == Approx(96.33));
   REQUIRE(row_named(s, "localisation test CR, previous room").thesis.value() == Approx(93.63));
   REQUIRE(row_named(s, "shortest path").thesis.value() == Approx(65.2));
-  REQUIRE(s.result.details["areas"].size() == 9);
-  REQUIRE(s.result.details["goals"].size() == 4);
-  REQUIRE(s.result.details["route_list"][0].get<std::string>() == "1->3");
+  REQUIRE(s.result.details()["areas"].size() == 9);
+  REQUIRE(s.result.details()["goals"].size() == 4);
+  REQUIRE(s.result.details()["route_list"][0].get<std::string>() == "1->3");
   REQUIRE(s.result.claims.size() == 2);  // completion with detours, transitions
 }
 

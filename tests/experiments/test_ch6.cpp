@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/runner.hpp"
 #include "rcnav/kernels/error.hpp"
@@ -133,7 +134,7 @@ TEST_CASE("ch6.path.S4 dreams a path and a map from the situated state", "[ch6]"
   REQUIRE(length.n == 2);
   REQUIRE(length.rcnav_mean > 0.0);
   REQUIRE(std::isfinite(length.rcnav_mean));
-  REQUIRE(s.result.details["nodes"] == 20);
+  REQUIRE(s.result.details()["nodes"] == 20);
   REQUIRE(s.result.figures.size() == 2);
 }
 
@@ -145,7 +146,7 @@ TEST_CASE("ch6.faulttol.S5 gives an RC and a GRC error per broken-sensor count",
   // 2 reservoirs x 3 runs behind every row; all 17 sensors broken still gives a GRC estimate.
   REQUIRE(row_named(s, "plain RC test NMSE, 0 broken").n == 6);
   REQUIRE(row_named(s, "GRC test NMSE, 17 broken").n == 6);
-  REQUIRE(s.result.details["rc_mean_nmse"].size() == 3);
+  REQUIRE(s.result.details()["rc_mean_nmse"].size() == 3);
   REQUIRE(s.result.claims.size() == 1);
   REQUIRE(s.result.figures.size() == 2);
 }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "ch7/rc_sfa.hpp"
 #include "rcnav/kernels/random.hpp"
 #include "rcnav/experiments/registry.hpp"
@@ -79,7 +80,7 @@ TEST_CASE("ch7.sfa.S6 decodes positions from ICA place cells on a tiny configura
   for (const auto& f : s.result.figures) REQUIRE(fs::file_size(s.out_dir / f.file) > 200);
   // The last sixth of 24,000 steps, plus the d_t / 2 = 5 rows before it whose nearest
   // reservoir-rate sample is the first test sample.
-  REQUIRE(s.result.details["test_rows"] == 4005);
+  REQUIRE(s.result.details()["test_rows"] == 4005);
   // The cross-validated row (first 2 reservoirs, 6 blocks) and, switched off, no such row.
   const auto& cv = row_named(s, "test position error over all 6 blocks");
   REQUIRE(cv.n == 2);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
 #include "common/protocol.hpp"
 #include "rcnav/experiments/config.hpp"
 #include "rcnav/experiments/progress.hpp"
@@ -44,6 +45,8 @@ name = "plain"
 reservoirs = 4
 [thesis]
 value = 1.0
+[report]
+calibration = "the toy world was tuned on toy data"
 [quick]
 protocol.reservoirs = 2
 )";
@@ -112,7 +115,7 @@ TEST_CASE("a malformed config names the file and line", "[config]") {
   REQUIRE_THROWS_WITH(Config::parse("a = 1\nb = = 2\n", "bad.toml"), Catch::StartsWith("bad.toml:2:"));
 }
 
-TEST_CASE("a row differs notably beyond the thesis's spread and the chance spread of rcnav's mean", "[result]") {
+TEST_CASE("a row differs when it is outside the thesis's tolerance, whatever rcnav's spread", "[result]") {
   const auto row = [](double thesis, std::optional<double> thesis_std, double mean, double sd, int n,
                       const char* unit) {
     ResultRow r;
@@ -124,24 +127,55 @@ TEST_CASE("a row differs notably beyond the thesis's spread and the chance sprea
     r.unit = unit;
     return r;
   };
-  // Thesis 0.025 +- 0.02 against 4.4 +- 6.4 over 30 reservoirs: 2 standard errors are 2.34,
-  // far below the difference, however much the single reservoirs vary.
+  // Thesis 0.025 +- 0.02 against 4.4 +- 6.4: differs over 30 reservoirs and over 2 (the old
+  // rule let 2 standard errors of a 2-reservoir mean hide ch4.pose.S4's 6.7 vs 0.025).
   REQUIRE(row(0.025, 0.02, 4.4, 6.4, 30, "NMSE").differs_notably());
-  // ... but not over 3 reservoirs (2 x 6.4 / sqrt(3) = 7.4 > 4.4).
-  REQUIRE_FALSE(row(0.025, 0.02, 4.4, 6.4, 3, "NMSE").differs_notably());
-  // Within 2 thesis std.
+  REQUIRE(row(0.025, 0.02, 6.7, 9.0, 2, "NMSE").differs_notably());
+  CHECK(*row(0.025, 0.02, 6.7, 9.0, 2, "NMSE").tolerance() == Approx(0.04));
+  // Within 2 thesis std, and just outside.
   REQUIRE_FALSE(row(90.7, 0.1, 90.85, 0.05, 30, "%").differs_notably());
   REQUIRE(row(90.7, 0.1, 91.0, 0.05, 30, "%").differs_notably());
   // Percentages without a thesis spread: 5 points.
   REQUIRE_FALSE(row(94.7, std::nullopt, 96.8, 0.4, 30, "%").differs_notably());
   REQUIRE(row(95.6, std::nullopt, 71.8, 10.1, 2, "%").differs_notably());
-  // Neither given: 10 % of the thesis's value; one run has no standard error.
-  REQUIRE_FALSE(row(12.0, std::nullopt, 11.0, NAN, 1, "captures").differs_notably());
+  CHECK(*row(95.6, std::nullopt, 71.8, 10.1, 2, "%").tolerance() == 5.0);
+  // Neither: 20 % of the thesis's value (errors, counts).
+  REQUIRE_FALSE(row(12.0, std::nullopt, 10.0, NAN, 1, "captures").differs_notably());
+  REQUIRE(row(12.0, std::nullopt, 9.5, NAN, 1, "captures").differs_notably());
   REQUIRE(row(2.0, std::nullopt, 1.0, NAN, 1, "locations").differs_notably());
-  // No thesis value: never.
+  // No thesis value: never, and no tolerance.
   ResultRow none;
   none.rcnav_mean = 5;
   REQUIRE_FALSE(none.differs_notably());
+  REQUIRE_FALSE(none.tolerance().has_value());
+}
+
+TEST_CASE("rcnav's 95 % interval uses Student's t with n - 1 degrees of freedom", "[result]") {
+  // Tabulated quantiles (any statistics table) and the normal limit.
+  CHECK(student_t_975(1) == Approx(12.706).epsilon(1e-4));
+  CHECK(student_t_975(4) == Approx(2.776).epsilon(1e-3));
+  CHECK(student_t_975(29) == Approx(2.045).epsilon(1e-3));
+  // Beyond the table: t(40) = 2.0211, t(60) = 2.0003, t(120) = 1.9799, and it falls towards z.
+  CHECK(student_t_975(40) == Approx(2.0211).margin(2e-4));
+  CHECK(student_t_975(60) == Approx(2.0003).margin(2e-4));
+  CHECK(student_t_975(120) == Approx(1.9799).margin(2e-4));
+  CHECK(student_t_975(31) < student_t_975(30));
+  CHECK(student_t_975(100000) == Approx(1.95996).margin(1e-4));
+  REQUIRE_THROWS_AS(student_t_975(0), rcnav::InvalidArgument);
+
+  ResultRow r;
+  r.rcnav_mean = 10.0;
+  r.rcnav_std = 2.0;
+  r.n = 5;  // half width t(4) * 2 / sqrt(5) = 2.4830
+  const auto ci = r.confidence_interval();
+  REQUIRE(ci.has_value());
+  CHECK(ci->first == Approx(10.0 - 2.7764 * 2.0 / std::sqrt(5.0)).epsilon(1e-6));
+  CHECK(ci->second == Approx(10.0 + 2.7764 * 2.0 / std::sqrt(5.0)).epsilon(1e-6));
+  r.n = 1;
+  CHECK_FALSE(r.confidence_interval().has_value());
+  r.n = 5;
+  r.rcnav_std = NAN;
+  CHECK_FALSE(r.confidence_interval().has_value());
 }
 
 TEST_CASE("run_experiment writes results.json, table.csv and table.md", "[runner]") {
@@ -157,7 +191,16 @@ TEST_CASE("run_experiment writes results.json, table.csv and table.md", "[runner
   const auto csv = slurp(o.out_dir / "table.csv");
   REQUIRE(csv.rfind(csv_header() + "\n", 0) == 0);
   REQUIRE(csv.find("test.toy,toy value,u,1,") != std::string::npos);
-  REQUIRE(slurp(o.out_dir / "table.md").find("PASS") != std::string::npos);
+  const auto md = slurp(o.out_dir / "table.md");
+  REQUIRE(md.find("PASS") != std::string::npos);
+  // The config's calibration text stands above the table; without one there is no line.
+  REQUIRE(s.calibration == "the toy world was tuned on toy data");
+  REQUIRE(md.find("own data:* the toy world was tuned on toy data") != std::string::npos);
+  REQUIRE(calibration_note("").empty());
+  // The row differs (any toy mean in [10, 12] is far outside 20 % of the thesis's 1): the CSV
+  // says so in its last column, after the 95 % interval of the 4 reservoirs.
+  REQUIRE(csv.find(",yes\n") != std::string::npos);
+  REQUIRE(s.result.rows[0].confidence_interval().has_value());
   // The mean lies in [size, size + scale] and differs from the thesis value 1 by mean - 1.
   const auto& row = s.result.rows[0];
   REQUIRE(row.rcnav_mean >= 10.0);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "appa/arena_environment.hpp"
 #include "appa/goal_rates.hpp"
@@ -305,7 +306,7 @@ class ArenaRl final : public CatalogueExperiment {
                          {"pc_cue_corr", std::vector<double>(o.pc_cue_corr.data(), o.pc_cue_corr.data() + o.pc_cue_corr.size())}});
     }
     const double busy = s_env + s_critic + s_refit;
-    res.details = {{"critic_memory", critic_memory_name(setup.learning.critic.memory)},
+    res.details() = {{"critic_memory", critic_memory_name(setup.learning.critic.memory)},
                    {"timesteps_per_run", total},
                    {"runs", per_run},
                    {"left_last", l_last},

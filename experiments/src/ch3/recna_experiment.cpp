@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
 #include "behaviour_criterion.hpp"
@@ -409,7 +410,7 @@ ExperimentResult RecnaExperiment::run(const RunContext& context) const {
   if (!context.out_dir.empty()) result.figures = write_recna_figures(fd, context.out_dir);
 
   // --- details ---
-  auto& d = result.details;
+  auto& d = result.details();
   d["protocol"] = {{"runs_per_size", runs}, {"sizes", s.sizes}, {"teacher_steps_per_behaviour", s.steps_per_behaviour},
                    {"test_steps", s.schedule.steps}, {"switch_every", s.schedule.switch_every},
                    {"hold_steps", s.schedule.hold_steps}};

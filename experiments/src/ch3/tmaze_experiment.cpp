@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
 #include "common/protocol.hpp"
@@ -312,8 +313,8 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
     j["reservoirs"] = jr;
     jc.push_back(j);
   }
-  result.details["conditions"] = jc;
-  result.details["runs_per_side"] = half;
+  result.details()["conditions"] = jc;
+  result.details()["runs_per_side"] = half;
   return result;
 }
 

@@ -13,6 +13,7 @@
 #include <cstdlib>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/protocol.hpp"
 #include "common/classification_task.hpp"
@@ -116,7 +117,7 @@ class EpuckLocalisation final : public CatalogueExperiment {
 
     std::vector<double> per_reservoir;
     for (const auto& o : runs.leak) per_reservoir.push_back(o.test_cr);
-    res.details = {{"steps", steps},
+    res.details() = {{"steps", steps},
                    {"inputs", data.inputs.cols()},
                    {rooms ? "room_steps" : "location_steps", steps_per_class(data)},
                    {"run", run.stats},

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include <nlohmann/json.hpp>
 #include "common/protocol.hpp"
 #include "common/classification_task.hpp"
 #include "ch4/event_data.hpp"
@@ -67,7 +68,7 @@ class EventDetection final : public CatalogueExperiment {
         .save((c.out_dir / file).string());
     res.figures.push_back({file, "Fig. 4.4(" + figure_ + "): actual (grey) vs predicted events (black, red = wrong)"});
 
-    res.details = {{"steps", ed.steps},
+    res.details() = {{"steps", ed.steps},
                    {"event_steps", steps_per_class(data)},
                    {"run", ed.stats},
                    {"simulation_seconds", ed.simulation_seconds},

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/protocol.hpp"
 #include "common/classification_task.hpp"
@@ -134,7 +135,7 @@ class KidnapS6 final : public CatalogueExperiment {
     res.claims.push_back({"the detector recovers after every kidnapping without being trained on it (reservoir 0)",
                           std::all_of(rec[0].begin(), rec[0].end(), [](const Recovery& r) { return r.steps >= 0; }),
                           kidnaps.dump()});
-    res.details = {{"kidnaps_reservoir0", kidnaps}, {"test_steps", test_steps}};
+    res.details() = {{"kidnaps_reservoir0", kidnaps}, {"test_steps", test_steps}};
     return res;
   }
 };

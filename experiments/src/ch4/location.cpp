@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/protocol.hpp"
 #include "common/classification_task.hpp"
@@ -88,7 +89,7 @@ class LocationExperiment final : public CatalogueExperiment {
       const auto idx = class_indices({l}, labels)[0];
       if (idx >= 0 && !seen[static_cast<std::size_t>(idx)]) seen[static_cast<std::size_t>(idx)] = true, visited.push_back(l);
     }
-    res.details = {{"steps", steps},
+    res.details() = {{"steps", steps},
                    {"locations", labels.size()},
                    {"locations_visited", visited.size()},
                    {"collisions", rec.collisions()},

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/protocol.hpp"
 #include "common/classification_task.hpp"
@@ -64,7 +65,7 @@ class NoActuatorAblation final : public CatalogueExperiment {
                           std::fabs(yes.mean - no.mean) <= kSimilarPoints,
                           fmt::format("test CR {:.1f} % with the actuator input vs {:.1f} % without ({} reservoirs, {})",
                                       yes.mean, no.mean, yes.n, geometry->spec().name)});
-    res.details = {{"steps", steps}, {"locations", labels.size()}, {"world", geometry->spec().name}};
+    res.details() = {{"steps", steps}, {"locations", labels.size()}, {"world", geometry->spec().name}};
     return res;
   }
 };

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/protocol.hpp"
 #include "rcnav/experiments/registry.hpp"
@@ -184,7 +185,7 @@ class PoseExperiment final : public CatalogueExperiment {
              "fig4_11_pose_" + env_ + "_closed_loop.svg");
     std::vector<double> mean;
     for (const auto& p : thesis_runs) mean.push_back(p.mean_nmse);
-    res.details = {{"steps", steps},
+    res.details() = {{"steps", steps},
                    {"train_samples", n_train},
                    {"test_samples", n_test},
                    {"captures", rec.captures()},

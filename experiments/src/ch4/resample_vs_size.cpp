@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/protocol.hpp"
 #include "common/classification_task.hpp"
@@ -111,7 +112,7 @@ class ResampleVsSize final : public CatalogueExperiment {
     if (cfg.has("thesis.best_downsample"))
       res.rows.push_back(make_row(id(), fmt::format("best d_t (n_r = {})", sizes[large]), "steps",
                                   make_statistic({static_cast<double>(dts[best])}), cfg, "thesis.best_downsample"));
-    res.details = {{"grid", grid}, {"best_downsample_largest_reservoir", dts[best]}, {"steps", ed.steps}};
+    res.details() = {{"grid", grid}, {"best_downsample_largest_reservoir", dts[best]}, {"steps", ed.steps}};
     return res;
   }
 

@@ -13,6 +13,7 @@
 #include <mutex>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "ch5/hrc_parts.hpp"
 #include "common/classification_task.hpp"
@@ -192,7 +193,7 @@ class Hrc final : public CatalogueExperiment {
       for (std::size_t i = 0; i < out[static_cast<std::size_t>(r)].routes.size(); ++i)
         completed_per_route[i] += out[static_cast<std::size_t>(r)].routes[i].completed,
             shortest_per_route[i] += out[static_cast<std::size_t>(r)].routes[i].shortest;
-    res.details = {{"areas", w.areas},
+    res.details() = {{"areas", w.areas},
                    {"completed_per_route", completed_per_route},
                    {"shortest_per_route", shortest_per_route},
                    {"goals", w.goals},

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/protocol.hpp"
 #include "common/sinar_recording.hpp"
@@ -193,7 +194,7 @@ class FaultTolerance final : public CatalogueExperiment {
     }
     ex.save((c.out_dir / "faulttol_example_S5.svg").string());
     res.figures.push_back({"faulttol_example_S5.svg", "desired vs RC vs GRC pose with the most broken sensors"});
-    res.details = {{"broken_counts", ks}, {"rc_mean_nmse", mean_rc}, {"grc_mean_nmse", mean_grc},
+    res.details() = {{"broken_counts", ks}, {"rc_mean_nmse", mean_rc}, {"grc_mean_nmse", mean_grc},
                    {"runs_per_k", runs},  {"reservoirs", n_res},     {"test_samples", m}};
     return res;
   }

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/protocol.hpp"
 #include "common/figures.hpp"
@@ -118,7 +119,7 @@ class PathExperiment final : public CatalogueExperiment {
     map_plot("Fig. 6.10(b): map generated in free run (S4, reservoir 0)", map, example_world, example_map)
         .save((c.out_dir / "fig6_10b_map_S4.svg").string());
     res.figures.push_back({"fig6_10b_map_S4.svg", "Fig. 6.10(b): the dreamed map (readings black, path grey)"});
-    res.details = {{"train_samples", split.train}, {"free_run_steps", split.test}, {"nodes", S.cols()}};
+    res.details() = {{"train_samples", split.train}, {"free_run_steps", split.test}, {"nodes", S.cols()}};
     return res;
   }
 };

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/protocol.hpp"
 #include "common/figures.hpp"
@@ -367,7 +368,7 @@ class RcSfaExperiment final : public CatalogueExperiment {
     int converged = 0;
     Index dropped = 0;
     for (const auto& x : o) iters.push_back(x.ica_iterations), converged += x.ica_converged ? 1 : 0, dropped = std::max(dropped, x.sfa_dropped);
-    res.details = {{"steps", steps},
+    res.details() = {{"steps", steps},
                    {"samples_after_downsampling", (steps + s.reservoir.downsample - 1) / s.reservoir.downsample},
                    {"decoder_cells", o0.grid_x * o0.grid_y},
                    {"decoder_train_rows", o0.train_rows},
@@ -376,10 +377,10 @@ class RcSfaExperiment final : public CatalogueExperiment {
                    {"ica_converged_runs", converged},
                    {"sfa_dropped_dimensions_max", dropped},
                    {"collisions", d.rec.collisions()}};
-    res.details["test_rows_in_unvisited_cells"] = o0.test_unvisited;
+    res.details()["test_rows_in_unvisited_cells"] = o0.test_unvisited;
     if (!cv.block_errors.empty()) {  // first block first
-      res.details["cv_block_errors"] = cv.block_errors;
-      res.details["cv_block_unvisited"] = cv.block_unvisited;
+      res.details()["cv_block_errors"] = cv.block_errors;
+      res.details()["cv_block_unvisited"] = cv.block_unvisited;
     }
     return res;
   }

@@ -1,8 +1,10 @@
 #include "rcnav/experiments/reproduce.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdio>
 
 #include "rcnav/engine/version.hpp"
 #include "rcnav/experiments/registry.hpp"
@@ -33,9 +35,11 @@ std::string report_markdown(const std::vector<RunSummary>& runs, Protocol protoc
       runs.size(), total_seconds, thread_count());
   md += "Every rcnav number below is computed by this run. The thesis's values come from the experiment "
         "configs (experiments/configs/), printed beside ours with the difference. Rows marked "
-        "**differs** are outside the thesis's spread (2 of its std, or 5 points for percentages without "
-        "one) and further from it than chance could move rcnav's mean (2 standard errors); the "
-        "note says the likely reason. Worlds, teachers and robots are rcnav's own re-creations "
+        "**differs** are outside the thesis's tolerance (2 of its std where it gives one, else 5 points for "
+        "percentages and 20 % of the value for errors, NMSE and counts); the note says the likely reason. "
+        "rcnav's 95 % confidence interval (Student's t over its reservoirs or runs) is shown beside its mean. "
+        "Experiments whose world or controller was revised on their own data say so above their table. "
+        "Worlds, teachers and robots are rcnav's own re-creations "
         "(the thesis shows its maps only as figures), see docs/sims.md.\n\n";
   md += "| experiment | wall time (s) | peak memory (MB) | rows | claims passed |\n|---|---|---|---|---|\n";
   for (const auto& r : runs) {
@@ -46,6 +50,7 @@ std::string report_markdown(const std::vector<RunSummary>& runs, Protocol protoc
   }
   for (const auto& r : runs) {
     md += fmt::format("\n## {}\n\n", r.id);
+    md += calibration_note(r.calibration);
     md += to_markdown_table(r.result.rows);
     if (!r.result.claims.empty()) {
       md += "\n| thesis claim | verdict | evidence |\n|---|---|---|\n";
@@ -84,11 +89,22 @@ std::vector<RunSummary> reproduce(const ReproduceOptions& options) {
   for (const auto& e : chosen) {
     ExperimentRunOptions run = options.run;
     run.out_dir = options.run.out_dir / e->id();
-    if (!run.quiet) fmt::print(stderr, "== {} ({})\n", e->id(), e->measures());
-    runs.push_back(run_experiment(*e, run));
+    // The run's log goes to stdout, so that a failure leaves one line on stderr: the error,
+    // which names the experiment.
+    if (!run.quiet) fmt::print("== {} ({})\n", e->id(), e->measures());
+    std::fflush(stdout);
+    try {
+      runs.push_back(run_experiment(*e, run));
+    } catch (const InvalidArgument& ex) {
+      throw InvalidArgument(fmt::format("{}: {}", e->id(), ex.what()));
+    } catch (const NumericalError& ex) {
+      throw NumericalError(fmt::format("{}: {}", e->id(), ex.what()));
+    } catch (const IoError& ex) {
+      throw IoError(fmt::format("{}: {}", e->id(), ex.what()));
+    }
     folder.keep();  // an interrupted run keeps what finished
     if (!run.quiet)
-      fmt::print(stderr, "   done in {:.1f} s, peak {:.0f} MB\n", runs.back().wall_seconds, runs.back().peak_rss_mb);
+      fmt::print("   done in {:.1f} s, peak {:.0f} MB\n", runs.back().wall_seconds, runs.back().peak_rss_mb);
     for (const auto& r : runs.back().result.rows) csv += to_csv_line(r) + "\n";
     report.push_back({{"experiment", e->id()}, {"wall_seconds", runs.back().wall_seconds},
                       {"peak_rss_mb", runs.back().peak_rss_mb}, {"result", to_json(runs.back().result)}});

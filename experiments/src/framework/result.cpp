@@ -2,25 +2,75 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "rcnav/kernels/error.hpp"
 
 namespace rcnav::experiments {
+
+ExperimentResult::ExperimentResult() : details_(std::make_unique<nlohmann::json>(nlohmann::json::object())) {}
+ExperimentResult::~ExperimentResult() = default;
+ExperimentResult::ExperimentResult(const ExperimentResult& other)
+    : rows(other.rows), claims(other.claims), figures(other.figures),
+      details_(std::make_unique<nlohmann::json>(*other.details_)) {}
+ExperimentResult& ExperimentResult::operator=(const ExperimentResult& other) {
+  if (this != &other) *this = ExperimentResult(other);
+  return *this;
+}
+// A moved-from result keeps an empty details object, so details() stays valid.
+ExperimentResult::ExperimentResult(ExperimentResult&& other) noexcept
+    : rows(std::move(other.rows)), claims(std::move(other.claims)), figures(std::move(other.figures)),
+      details_(std::exchange(other.details_, std::make_unique<nlohmann::json>(nlohmann::json::object()))) {}
+ExperimentResult& ExperimentResult::operator=(ExperimentResult&& other) noexcept {
+  rows = std::move(other.rows);
+  claims = std::move(other.claims);
+  figures = std::move(other.figures);
+  details_.swap(other.details_);
+  return *this;
+}
+nlohmann::json& ExperimentResult::details() { return *details_; }
+const nlohmann::json& ExperimentResult::details() const { return *details_; }
 
 std::optional<double> ResultRow::diff() const {
   if (!thesis || !std::isfinite(rcnav_mean)) return std::nullopt;
   return rcnav_mean - *thesis;
 }
 
+std::optional<double> ResultRow::tolerance() const {
+  if (!thesis) return std::nullopt;
+  if (thesis_std) return 2.0 * *thesis_std;
+  if (unit == "%") return 5.0;
+  return 0.2 * std::abs(*thesis);
+}
+
 bool ResultRow::differs_notably() const {
   const auto d = diff();
-  if (!d) return false;
-  // The thesis's spread, or what chance alone could move rcnav's mean by (2 standard errors
-  // of it), whichever is larger. Not 2 std of rcnav's runs: a wildly varying result (e.g.
-  // free-run pose NMSE 4.4 +- 6.4 over 30 reservoirs) would otherwise hide any difference.
-  const double thesis_spread = thesis_std ? 2.0 * *thesis_std : unit == "%" ? 5.0 : 0.1 * std::abs(*thesis);
-  const double chance = std::isfinite(rcnav_std) && n > 1 ? 2.0 * rcnav_std / std::sqrt(static_cast<double>(n)) : 0.0;
-  return std::abs(*d) > std::max(thesis_spread, chance);
+  const auto tol = tolerance();
+  return d && tol && std::abs(*d) > *tol;
+}
+
+double student_t_975(int dof) {
+  if (dof < 1) throw InvalidArgument(fmt::format("student_t_975: {} degrees of freedom (needs >= 1)", dof));
+  // t_{0.975, dof} for dof = 1..30 (standard tables).
+  static constexpr double kTable[30] = {12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060,
+                                        2.2622,  2.2281, 2.2010, 2.1788, 2.1604, 2.1448, 2.1314, 2.1199,
+                                        2.1098,  2.1009, 2.0930, 2.0860, 2.0796, 2.0739, 2.0687, 2.0639,
+                                        2.0595,  2.0555, 2.0518, 2.0484, 2.0452, 2.0423};
+  if (dof <= 30) return kTable[dof - 1];
+  // Cornish-Fisher expansion of t's quantile around the normal's z = 1.959964.
+  const double z = 1.959963984540054, v = dof;
+  const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
+  return z + (z3 + z) / (4 * v) + (5 * z5 + 16 * z3 + 3 * z) / (96 * v * v) +
+         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * v * v * v);
+}
+
+std::optional<std::pair<double, double>> ResultRow::confidence_interval() const {
+  if (n < 2 || !std::isfinite(rcnav_std) || !std::isfinite(rcnav_mean)) return std::nullopt;
+  const double half = student_t_975(n - 1) * rcnav_std / std::sqrt(static_cast<double>(n));
+  return std::pair{rcnav_mean - half, rcnav_mean + half};
 }
 
 namespace {
@@ -37,10 +87,13 @@ double read_number(const nlohmann::json& j, const char* key) {
 }  // namespace
 
 nlohmann::json to_json(const ResultRow& r) {
+  const auto ci = r.confidence_interval();
   return {{"experiment", r.experiment}, {"metric", r.metric}, {"unit", r.unit},
           {"thesis", optional_number(r.thesis)}, {"thesis_std", optional_number(r.thesis_std)},
           {"rcnav_mean", number_or_null(r.rcnav_mean)}, {"rcnav_std", number_or_null(r.rcnav_std)},
-          {"n", r.n}, {"diff", optional_number(r.diff())}, {"notable", r.differs_notably()},
+          {"n", r.n}, {"diff", optional_number(r.diff())}, {"tolerance", optional_number(r.tolerance())},
+          {"ci95", ci ? nlohmann::json::array({ci->first, ci->second}) : nlohmann::json()},
+          {"notable", r.differs_notably()},
           {"note", r.note}};
 }
 
@@ -65,7 +118,7 @@ nlohmann::json to_json(const ExperimentResult& result) {
   for (const auto& c : result.claims)
     claims.push_back({{"claim", c.text}, {"passed", c.passed}, {"evidence", c.evidence}});
   for (const auto& f : result.figures) figures.push_back({{"file", f.file}, {"caption", f.caption}});
-  return {{"rows", rows}, {"claims", claims}, {"figures", figures}, {"details", result.details}};
+  return {{"rows", rows}, {"claims", claims}, {"figures", figures}, {"details", result.details()}};
 }
 
 ExperimentResult result_from_json(const nlohmann::json& j) {
@@ -75,11 +128,13 @@ ExperimentResult result_from_json(const nlohmann::json& j) {
     r.claims.push_back({c.value("claim", ""), c.value("passed", false), c.value("evidence", "")});
   for (const auto& f : j.value("figures", nlohmann::json::array()))
     r.figures.push_back({f.value("file", ""), f.value("caption", "")});
-  r.details = j.value("details", nlohmann::json::object());
+  r.details() = j.value("details", nlohmann::json::object());
   return r;
 }
 
-std::string csv_header() { return "experiment,metric,unit,thesis,rcnav_mean,rcnav_std,n,diff"; }
+std::string csv_header() {
+  return "experiment,metric,unit,thesis,rcnav_mean,rcnav_std,n,diff,ci95_low,ci95_high,tolerance,differs";
+}
 
 namespace {
 std::string csv_field(const std::string& s) {
@@ -96,23 +151,37 @@ std::string plain(const std::optional<double>& v) { return v ? plain(*v) : ""; }
 }  // namespace
 
 std::string to_csv_line(const ResultRow& r) {
-  return fmt::format("{},{},{},{},{},{},{},{}", csv_field(r.experiment), csv_field(r.metric),
+  const auto ci = r.confidence_interval();
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", csv_field(r.experiment), csv_field(r.metric),
                      csv_field(r.unit), plain(r.thesis), plain(r.rcnav_mean), plain(r.rcnav_std),
-                     r.n, plain(r.diff()));
+                     r.n, plain(r.diff()), ci ? plain(ci->first) : "", ci ? plain(ci->second) : "",
+                     plain(r.tolerance()), r.thesis ? (r.differs_notably() ? "yes" : "no") : "");
+}
+
+std::string calibration_note(const std::string& calibration) {
+  if (calibration.empty()) return "";
+  return "*Calibrated on this experiment's own data:* " + calibration + "\n\n";
 }
 
 std::string to_markdown_table(const std::vector<ResultRow>& rows) {
-  std::string out = "| metric | unit | thesis | rcnav (mean ± std) | n | diff | |\n|---|---|---|---|---|---|---|\n";
+  std::string out =
+      "| metric | unit | thesis | rcnav (mean ± std) | rcnav 95 % CI | n | diff | tolerance | |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     std::string thesis = r.thesis ? plain(*r.thesis) : "–";
     if (r.thesis_std) thesis += " ± " + plain(*r.thesis_std);
     std::string ours = plain(r.rcnav_mean);
     if (std::isfinite(r.rcnav_std)) ours += " ± " + plain(r.rcnav_std);
     const auto d = r.diff();
+    const auto ci = r.confidence_interval();
+    const std::string interval = ci ? fmt::format("[{}, {}]", plain(ci->first), plain(ci->second)) : "–";
+    const auto tol = r.tolerance();
+    // A reason is shown where the row differs (on an agreeing row it would mislead); a row
+    // without a thesis value keeps its note, which says what the row is.
     std::string flag = r.differs_notably() ? "**differs**" : "";
-    if (!r.note.empty()) flag += (flag.empty() ? "" : ": ") + r.note;
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", r.metric, r.unit, thesis, ours, r.n,
-                       d ? fmt::format("{:+.4g}", *d) : "–", flag);
+    if ((r.differs_notably() || !r.thesis) && !r.note.empty()) flag += (flag.empty() ? "" : ": ") + r.note;
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.metric, r.unit, thesis, ours,
+                       interval, r.n, d ? fmt::format("{:+.4g}", *d) : "–", tol ? "± " + plain(*tol) : "–", flag);
   }
   return out;
 }

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cerrno>
@@ -35,22 +36,8 @@ void reset_peak_rss() {
   if (clear) clear << "5";  // resets VmHWM to the current RSS (Linux >= 4.0)
 }
 
-namespace {
-
-void require_finite_numbers(const toml::node& node, const std::string& key) {
-  if (const auto* t = node.as_table()) {
-    for (const auto& [k, v] : *t) require_finite_numbers(v, key.empty() ? std::string(k.str()) : key + "." + std::string(k.str()));
-  } else if (const auto* a = node.as_array()) {
-    for (std::size_t i = 0; i < a->size(); ++i) require_finite_numbers(*a->get(i), fmt::format("{}[{}]", key, i));
-  } else if (const auto* f = node.as_floating_point()) {
-    if (!std::isfinite(f->get())) throw InvalidArgument(fmt::format("{}: {} is not a finite number", key, f->get()));
-  }
-}
-
-}  // namespace
-
 void check_config(const Config& config) {
-  require_finite_numbers(config.table(), "");
+  config.require_finite_numbers();
   const auto reservoir = config.table_entries("reservoir");
   if (!reservoir) return;
   // The keys that are spec fields, as the chapters read them; other keys are the chapter's own
@@ -71,14 +58,14 @@ void check_config(const Config& config) {
     throw InvalidArgument(fmt::format("[reservoir] {}", e.what()));
   }
   // Data that downsampling and the warm-up leave empty: named here, not later by the folds.
-  const auto* steps = config.table().at_path("data.steps").as_integer();
-  if (steps != nullptr && config.has("reservoir.downsample") && config.has("reservoir.warmup")) {
-    const std::int64_t rows = steps->get() / std::max<std::int64_t>(1, spec.downsample);
+  if (config.has("data.steps") && config.has("reservoir.downsample") && config.has("reservoir.warmup")) {
+    const std::int64_t steps = config.integer("data.steps");
+    const std::int64_t rows = steps / std::max<std::int64_t>(1, spec.downsample);
     if (rows <= spec.warmup)
       throw InvalidArgument(fmt::format(
           "reservoir.downsample={} and reservoir.warmup={}: data.steps = {} leaves {} rows at the reservoir rate, "
           "none after the warm-up",
-          spec.downsample, spec.warmup, steps->get(), rows));
+          spec.downsample, spec.warmup, steps, rows));
   }
 }
 
@@ -157,6 +144,7 @@ RunSummary run_experiment(const Experiment& experiment, const ExperimentRunOptio
   progress.finish();
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.peak_rss_mb = peak_rss_mb();
+  if (config.has("report.calibration")) summary.calibration = config.string("report.calibration");
   for (auto& row : summary.result.rows)
     if (row.experiment.empty()) row.experiment = experiment.id();
 
@@ -177,6 +165,7 @@ RunSummary run_experiment(const Experiment& experiment, const ExperimentRunOptio
   std::string md = fmt::format("# {}\n\nProtocol: {}. Wall time {:.1f} s, peak memory {:.0f} MB.\n\n",
                                experiment.id(), to_string(options.protocol), summary.wall_seconds,
                                summary.peak_rss_mb);
+  md += calibration_note(summary.calibration);
   md += to_markdown_table(summary.result.rows);
   if (!summary.result.claims.empty()) {
     md += "\n| thesis claim | verdict | evidence |\n|---|---|---|\n";

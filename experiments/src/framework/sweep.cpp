@@ -1,6 +1,7 @@
 #include "rcnav/experiments/sweep.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <fmt/ranges.h>
 #include <tbb/parallel_for_each.h>
 #include <tbb/task_arena.h>

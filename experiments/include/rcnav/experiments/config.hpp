@@ -8,12 +8,11 @@
 // protocol (fewer reservoirs, shorter data); the full protocol is the file as it is.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <optional>
 #include <vector>
-
-#include <toml++/toml.h>
 
 namespace rcnav::experiments {
 
@@ -22,6 +21,13 @@ const char* to_string(Protocol p) noexcept;
 
 class Config {
  public:
+  Config();  // an empty table
+  ~Config();
+  Config(const Config& other);
+  Config& operator=(const Config& other);
+  Config(Config&& other) noexcept;
+  Config& operator=(Config&& other) noexcept;
+
   // Parses TOML text; `origin` names it in error messages (e.g. "ch3.recna.toml").
   static Config parse(std::string_view toml_text, std::string origin);
 
@@ -52,13 +58,16 @@ class Config {
   using Entries = std::vector<std::pair<std::string, std::string>>;
   std::optional<Entries> table_entries(std::string_view key) const;
 
-  const toml::table& table() const noexcept { return table_; }
+  // Throws InvalidArgument "key: value is not a finite number" for the first NaN or infinity
+  // anywhere in the table (TOML allows nan and inf; no experiment parameter does).
+  void require_finite_numbers() const;
+
   std::string to_toml() const;  // canonical text, for results.json provenance
   const std::string& origin() const noexcept { return origin_; }
 
  private:
-  const toml::node& node(std::string_view key) const;
-  toml::table table_;
+  struct Document;  // the parsed TOML table; toml++ stays out of this header
+  std::unique_ptr<Document> doc_;
   std::string origin_;
 };
 

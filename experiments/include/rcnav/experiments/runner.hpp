@@ -24,6 +24,9 @@ struct RunSummary {
   double wall_seconds = 0;
   double peak_rss_mb = 0;   // peak resident memory during this experiment
   std::filesystem::path out_dir;
+  // Where a world, robot or controller was revised on this experiment's own data (the config's
+  // report.calibration text; empty when nothing was): calibrated numbers are not independent.
+  std::string calibration;
 };
 
 // Builds the config (defaults, protocol, overrides) of an experiment; throws InvalidArgument.
