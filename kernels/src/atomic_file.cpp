@@ -1,6 +1,7 @@
 #include "rcnav/kernels/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -8,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <string>
+#include <system_error>
 
 #include "rcnav/kernels/error.hpp"
 
@@ -57,6 +59,35 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
   return path.parent_path() / name;
 }
 
+// Removes the temporaries of `path` (".<name>.tmp-<pid>-<k>") that processes no longer
+// running left behind (killed mid-write): they are never output, and a rerun that writes the
+// same file would otherwise add one more each time. Files of a live pid (this process's, or a
+// concurrent writer's) are left alone; errors are ignored (cleaning is a courtesy).
+void remove_stale_temporaries(const std::filesystem::path& path) {
+  std::string prefix(".");
+  prefix += path.filename().string();
+  prefix += ".tmp-";
+  std::error_code ec;
+  const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+  std::filesystem::directory_iterator it(dir, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::size_t dash = name.find('-', prefix.size());
+    if (dash == std::string::npos || dash == prefix.size()) continue;
+    long pid = 0;
+    bool digits = true;
+    for (std::size_t i = prefix.size(); i < dash; ++i) {
+      if (name[i] < '0' || name[i] > '9' || pid > 1000000000L) { digits = false; break; }
+      pid = pid * 10 + (name[i] - '0');
+    }
+    if (!digits || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code remove_ec;
+    std::filesystem::remove(it->path(), remove_ec);
+  }
+}
+
 }  // namespace
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
@@ -71,6 +102,7 @@ void write_file_atomically(const std::filesystem::path& path, std::initializer_l
 
 AtomicFileWriter::AtomicFileWriter(const std::filesystem::path& path) : path_(path) {
   if (path.filename().empty()) throw IoError("cannot write " + path.string() + ": not a file name");
+  remove_stale_temporaries(path);
   tmp_ = temporary_beside(path);
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd_ < 0) io_fail("write", path_, errno);

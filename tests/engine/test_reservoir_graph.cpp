@@ -389,12 +389,10 @@ TEST_CASE("graph: the online step equals the offline harvest, bit for bit", "[gr
   }
 }
 
-TEST_CASE("graph: B rollouts in lockstep equal B single rollouts", "[graph]") {
-  // Equal to rounding, not bit for bit: kernels::reservoir_step multiplies a narrow dense
-  // matrix (here Win and W, fewer columns than 4 SIMD vectors) by a scalar gather for one
-  // column and by a broadcast kernel for several, and the two round differently (about 1e-16
-  // per step; kernels' own batch test allows 1e-12). Everything else in the graph's step
-  // (sampling, readouts) is computed per column in a fixed order.
+TEST_CASE("graph: B rollouts in lockstep equal B single rollouts bit for bit", "[graph]") {
+  // Bit for bit: the kernels' batched step equals its single-column step (narrow dense W and
+  // Win included), and everything else in the graph's step (sampling, readouts) is computed
+  // per column in a fixed order.
   const GraphSpec spec = hrc_spec(10, InputSampling::Mean, 5, InputSampling::Last);
   const ReservoirGraph g = trained_hrc(spec);
   constexpr Index B = 3, T = 120;
@@ -420,11 +418,11 @@ TEST_CASE("graph: B rollouts in lockstep equal B single rollouts", "[graph]") {
                                         y1[static_cast<std::size_t>(m)].col(0)));
     }
   }
-  CHECK(worst <= 1e-12);  // includes the WTA outputs: a flipped winner would give 2
+  CHECK(worst == 0.0);  // includes the WTA outputs: a flipped winner would give 2
   for (Index m = 0; m < g.modules(); ++m)
     for (Index b = 0; b < B; ++b)
       CHECK(max_abs(batch.reservoir_state(m).col(b) -
-                    singles[static_cast<std::size_t>(b)].reservoir_state(m)) <= 1e-12);
+                    singles[static_cast<std::size_t>(b)].reservoir_state(m)) == 0.0);
   // The rollouts really differ (the test would pass vacuously otherwise).
   CHECK(max_abs(batch.reservoir_state(0).col(0) - batch.reservoir_state(0).col(1)) > 1e-3);
 }

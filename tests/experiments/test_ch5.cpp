@@ -173,7 +173,7 @@ TEST_CASE("stage 2 fits the navigation module on the localisation module's predi
   REQUIRE((hrc - lab).cwiseAbs().maxCoeff() > 1e-3);
 }
 
-TEST_CASE("batched closed-loop routes equal routes run one by one", "[ch5]") {
+TEST_CASE("batched closed-loop routes equal routes run one by one, bit for bit", "[ch5]") {
   const auto w = load_hrc_world(tiny_config("E4"));
   const auto s1 = record_supervised(w, 21, 5000);
   const auto s2 = record_supervised(w, 22, 3000);
@@ -194,12 +194,12 @@ TEST_CASE("batched closed-loop routes equal routes run one by one", "[ch5]") {
     REQUIRE(batch[i].size() == single[i].size());
     REQUIRE(batch[i].room() == single[i].room());
     REQUIRE(batch[i].collision() == single[i].collision());
-    // The kernels' batched reservoir step and its single-column step may round differently
-    // (about 1e-16); over 320 steps of closed loop that stays far below a micrometre.
+    // The kernels' batched reservoir step equals its single-column step bit for bit, so the
+    // closed loops do too.
     double worst = 0;
     for (std::size_t k = 0; k < batch[i].pose().size(); ++k)
       worst = std::max(worst, std::abs(batch[i].pose()[k] - single[i].pose()[k]));
-    REQUIRE(worst < 1e-6);
+    REQUIRE(worst == 0.0);
   }
 }
 

@@ -442,6 +442,28 @@ TEST_CASE("write_file_atomically replaces whole files and leaves no temporaries"
   CHECK(entries == 0);
 }
 
+TEST_CASE("a write removes the temporaries that killed writers left, never a live one", "[atomic]") {
+  const auto dir = rcnav::test::unique_temp_path("atomic_stale");
+  std::filesystem::create_directories(dir);
+  const auto p = dir / "X.npy";
+  // A pid that cannot be running: above the kernel's pid_max (at most 2^22).
+  const auto dead = dir / ".X.npy.tmp-999999999-0";
+  const auto live = dir / (".X.npy.tmp-" + std::to_string(::getppid()) + "-0");  // our parent runs
+  const auto other = dir / ".Y.npy.tmp-999999999-0";                              // another file's
+  const auto odd = dir / ".X.npy.tmp-abc-0";                                      // not a pid
+  for (const auto& f : {dead, live, other, odd}) std::ofstream(f) << "partial";
+  rcnav::write_file_atomically(p, "new");
+  CHECK_FALSE(std::filesystem::exists(dead));
+  CHECK(std::filesystem::exists(live));
+  CHECK(std::filesystem::exists(other));
+  CHECK(std::filesystem::exists(odd));
+  std::ifstream in(p);
+  std::string text;
+  std::getline(in, text);
+  CHECK(text == "new");
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("AtomicFileWriter publishes the file only on commit", "[atomic]") {
   TempDir dir;
   const fs::path p = dir / "stream.bin";

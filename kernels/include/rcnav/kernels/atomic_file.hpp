@@ -9,7 +9,8 @@ namespace rcnav {
 
 // Writes `contents` to a temporary file beside `path` (hidden: ".<name>.tmp-<pid>-<k>"),
 // fsyncs it, renames it over `path` and fsyncs the folder. Throws IoError naming the path;
-// on failure the temporary file is removed and `path` is untouched.
+// on failure the temporary file is removed and `path` is untouched. Temporaries of `path`
+// left by processes that no longer run (a SIGKILL mid-write) are removed first.
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
 // The same for contents given in pieces (written one after the other), so that a header and
 // a large data block need not be copied into one buffer first.
