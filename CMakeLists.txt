@@ -44,4 +44,28 @@ if(RCNAV_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The Python module rcnav (docs/python.md): on by default when CPython's headers (Debian
+# python3-dev) and pybind11 (pybind11-dev) are found, off otherwise; off by default in the
+# sanitizer build (an ASan extension only loads into a Python run with LD_PRELOAD=libasan).
+# The presets pass Python_EXECUTABLE=/usr/bin/python3 (Debian's, with python3-numpy).
+find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python_FOUND AND pybind11_FOUND AND NOT RCNAV_SANITIZE)
+  set(rcnav_python_default ON)
+else()
+  set(rcnav_python_default OFF)
+endif()
+option(RCNAV_PYTHON "Build the rcnav Python module (pybind11)" ${rcnav_python_default})
+if(RCNAV_PYTHON)
+  if(NOT Python_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "RCNAV_PYTHON=ON needs Python 3 with its headers (python3-dev) and pybind11 (pybind11-dev)")
+  endif()
+  message(STATUS "rcnav: Python module for ${Python_EXECUTABLE} (${Python_VERSION}), pybind11 ${pybind11_VERSION}")
+  add_subdirectory(python)
+else()
+  message(STATUS "rcnav: no Python module (Python found: ${Python_FOUND}, pybind11 found: ${pybind11_FOUND}, sanitizer: ${RCNAV_SANITIZE})")
+endif()
+
 include(cmake/rcnavInstall.cmake)

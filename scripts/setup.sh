@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs rcnav's build dependencies from Debian 12 packages. Idempotent: installs only
 # what is missing. Run as root (or with sudo available).
-#   bash scripts/setup.sh            build dependencies
-#   bash scripts/setup.sh --compare  also MDP, scikit-learn, NumPy and SciPy, for the
+#   bash scripts/setup.sh            build dependencies (and the Python module's: python3-dev,
+#                                    pybind11-dev, python3-numpy, python3-pytest)
+#   bash scripts/setup.sh --compare  also MDP, scikit-learn and SciPy, for the
 #                                    side-by-side check bench/compare/compare_mdp.py
 set -euo pipefail
 packages=(
@@ -10,10 +11,11 @@ packages=(
   libeigen3-dev libsuitesparse-dev libtbb-dev libode-dev libopenblas-dev
   libbenchmark-dev catch2 libtomlplusplus-dev libcli11-dev libfmt-dev
   libspectra-dev nlohmann-json3-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 case "${1:-}" in
   "") ;;
-  --compare) packages+=(python3 python3-numpy python3-scipy python3-mdp python3-sklearn) ;;
+  --compare) packages+=(python3-scipy python3-mdp python3-sklearn) ;;
   *) echo "setup: unknown option '$1' (use --compare or nothing)" >&2; exit 2 ;;
 esac
 missing=()
