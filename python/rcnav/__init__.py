@@ -14,14 +14,27 @@ column; a list of such arrays is a list of separate sequences.
 Errors: bad input raises ValueError with the C++ one-line message (the field and the value),
 file errors OSError, singular least-squares problems rcnav.NumericalError.
 """
+import os as _os
+
+# OpenMP waits (kernels/include/rcnav/kernels/threading.hpp): libgomp's default spin (300,000
+# spins) made 2 threads 3-5x slower than 1 on a loaded machine. rcnav's executables start with
+# GOMP_SPINCOUNT=1000 (kDefaultOmpSpinCount); libgomp reads it once, when it is loaded, so the
+# package sets it here, before _core loads libgomp, unless the user chose a wait policy
+# (OMP_WAIT_POLICY, GOMP_SPINCOUNT) or RCNAV_OMP_WAIT=keep. No effect if libgomp was already
+# loaded by another module.
+if not any(v in _os.environ for v in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")) and \
+        _os.environ.get("RCNAV_OMP_WAIT") != "keep":
+    _os.environ["GOMP_SPINCOUNT"] = "1000"
+
 import numpy as _np
 
 from . import _core
-from ._core import FastIcaModel, Model, NumericalError, SfaModel, Spec, TrainReport, fastica, ridge, sfa
+from ._core import (FastIcaModel, Model, NumericalError, SfaModel, Spec, TrainReport, fastica, ridge, sfa,
+                    set_thread_count, thread_count)
 
 __version__ = _core.__version__
 __all__ = ["ESN", "Model", "Spec", "TrainReport", "NumericalError", "harvest", "predict", "ridge", "sfa",
-           "fastica", "SfaModel", "FastIcaModel", "spec", "__version__"]
+           "fastica", "SfaModel", "FastIcaModel", "spec", "set_thread_count", "thread_count", "__version__"]
 
 
 # --- helpers ---

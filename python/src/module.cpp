@@ -31,6 +31,7 @@
 #include "rcnav/kernels/fastica.hpp"
 #include "rcnav/kernels/ridge.hpp"
 #include "rcnav/kernels/sfa.hpp"
+#include "rcnav/kernels/threading.hpp"
 
 namespace py = pybind11;
 
@@ -226,6 +227,11 @@ PYBIND11_MODULE(_core, m) {
       })
       .def_readonly("condition", &rcnav::engine::TrainReport::condition)
       .def("as_dict", &train_report);
+
+  // --- threads (kernels/threading.hpp) ---
+  m.def("set_thread_count", &rcnav::set_thread_count, py::arg("threads"),
+        "threads for TBB and OpenMP (0 = all hardware threads); returns the count in force");
+  m.def("thread_count", &rcnav::thread_count);
 
   // --- kernels ---
   m.def("ridge",

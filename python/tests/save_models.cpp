@@ -6,6 +6,8 @@
 //     OUT/plain/     2 inputs, 2 outputs, bias, sparse W; OUT/plain_U.npy, _X.npy, _Y.npy
 //     OUT/feedback/  no inputs, 1 output fed back (a sine generator); OUT/feedback_Y.npy: the
 //                    free run of 150 steps from x = 0
+//   rcnav_python_fixture load DIR U.npy OUT.npy
+//     loads the model folder DIR (e.g. written by Python) and writes its predictions over U
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -73,14 +75,22 @@ int run(const std::filesystem::path& out) {
   return 0;
 }
 
+int load(const std::filesystem::path& dir, const std::filesystem::path& u, const std::filesystem::path& out) {
+  const Esn esn = load_model(dir);
+  npy::save_matrix(out, predict(esn, npy::load_matrix(u)));
+  return 0;
+}
+
 }  // namespace rcnav_test_python_save_models
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: rcnav_python_fixture OUT\n");
+  const bool load = argc == 5 && std::string(argv[1]) == "load";
+  if (argc != 2 && !load) {
+    std::fprintf(stderr, "usage: rcnav_python_fixture OUT | rcnav_python_fixture load DIR U.npy OUT.npy\n");
     return 2;
   }
   try {
+    if (load) return rcnav_test_python_save_models::load(argv[2], argv[3], argv[4]);
     return rcnav_test_python_save_models::run(argv[1]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rcnav_python_fixture: %s\n", e.what());
