@@ -30,8 +30,11 @@ def reference_states(model, U, teacher=None):
             pre = pre + Wfb @ y_prev
         if b.size:
             pre = pre + b
-        x = (1 - a) * x + a * np.tanh(pre) if model.leak_form == '"after"' or model.leak_form == "after" \
-            else np.tanh((1 - a) * x + a * pre)
+        if model.leak_form == "after":
+            x = (1 - a) * x + a * np.tanh(pre)
+        else:
+            assert model.leak_form == "over"
+            x = np.tanh((1 - a) * x + a * pre)
         X[t] = x
         if teacher is not None:
             y_prev = teacher[t]

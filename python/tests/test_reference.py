@@ -164,3 +164,16 @@ def test_the_gil_is_released_during_long_calls():
     thread.join()
     print(f"main thread ran {n} times during a {counts[0]:.2f} s harvest")
     assert counts[0] > 0.05 and n >= 10
+
+
+def test_external_weights_and_float32_inputs():
+    rng = np.random.default_rng(4)
+    n = 30
+    W = rng.standard_normal((n, n))
+    W *= 0.9 / np.max(np.abs(np.linalg.eigvals(W)))
+    Win, b = rng.uniform(-0.5, 0.5, (n, 2)), rng.uniform(-0.1, 0.1, n)
+    m = rcnav.Model.from_weights(rcnav.spec(warmup=10), W, Win, np.zeros((0, 0)), b, np.array([0.3]), 1)
+    assert np.array_equal(m.W, W) and np.array_equal(m.Win, Win) and np.array_equal(m.bias, b)
+    U, _ = series(300)
+    X = m.harvest(U.astype(np.float32))  # converted to float64 on the way in
+    assert np.max(np.abs(X - reference_states(m, U.astype(np.float32).astype(np.float64)))) <= 1e-12
