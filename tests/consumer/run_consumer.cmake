@@ -57,7 +57,9 @@ if(NOT SANITIZE)
   file(REMOVE_RECURSE ${shared_prefix})
   run(${CMAKE_COMMAND} -S ${RCNAV_SOURCE_DIR} -B ${shared_build} -G ${GENERATOR}
       -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DBUILD_SHARED_LIBS=ON -DRCNAV_ENGINE_ONLY=ON
-      -DRCNAV_NATIVE=${NATIVE} -DRCNAV_SANITIZE=${SANITIZE} ${LAUNCHERS})
+      -DRCNAV_NATIVE=${NATIVE} -DRCNAV_SANITIZE=${SANITIZE} -DRCNAV_PYTHON=OFF ${LAUNCHERS})
+  # (RCNAV_PYTHON=OFF: the Python module is built and tested by the main build; here it would
+  # only add a compile and pick whatever python3 comes first on PATH.)
   run(${CMAKE_COMMAND} --build ${shared_build})
   run(${CMAKE_COMMAND} --install ${shared_build} --prefix ${shared_prefix})
   check_no_paths(${shared_prefix})
