@@ -58,3 +58,18 @@ def test_generate_needs_feedback_and_numerical_errors(esn):
     with pytest.raises(ValueError) as e:
         rcnav.ESN().predict(np.zeros((5, 1)))
     assert message(e) == "model: the ESN is not fitted; call fit(U, Y) first"
+
+
+def test_untrained_model_and_wrong_prime():
+    m = rcnav.Model.from_spec(rcnav.spec(size=10, feedback=True), 0, 1)
+    with pytest.raises(ValueError) as e:
+        m.Wout
+    assert message(e) == "readout: the model is not trained"
+    with pytest.raises(ValueError) as e:
+        m.generate(5)
+    assert message(e) == "generate: the model is not trained"
+    t = np.arange(100)
+    esn = rcnav.ESN(units=10, feedback=True, seed=1).fit(None, np.sin(0.2 * t), warmup=10)
+    with pytest.raises(ValueError) as e:
+        esn.generate(5, prime=np.zeros((4, 2)))
+    assert message(e) == "prime: 2 columns, the model has 1 outputs"

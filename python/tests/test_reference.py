@@ -177,3 +177,27 @@ def test_external_weights_and_float32_inputs():
     U, _ = series(300)
     X = m.harvest(U.astype(np.float32))  # converted to float64 on the way in
     assert np.max(np.abs(X - reference_states(m, U.astype(np.float32).astype(np.float64)))) <= 1e-12
+
+
+def test_generate_with_external_inputs_equals_numpy():
+    T = 500
+    t = np.arange(T)
+    u = np.cos(0.05 * t)[:, None]
+    y = (0.5 * np.sin(0.2 * t) * u[:, 0])[:, None]
+    esn = rcnav.ESN(units=40, spectral_radius=0.8, feedback=True, feedback_scaling=0.3, input_scaling=0.5,
+                    ridge=1e-6, seed=8).fit(u, y, warmup=30)
+    m = esn.model
+    W, Win, Wfb, Wout, a = m.W, m.Win, m.Wfb, m.Wout, m.leak
+    x, v = np.zeros(m.size), np.zeros(1)
+    for k in range(200):  # prime: inputs and teacher rows 0..199
+        x = (1 - a) * x + a * np.tanh(W @ x + Win @ u[k] + Wfb @ v)
+        v = y[k]
+    ref = []
+    for k in range(200, 260):  # free: the network's own output fed back
+        x = (1 - a) * x + a * np.tanh(W @ x + Win @ u[k] + Wfb @ v)
+        v = np.concatenate([x, u[k], [1.0]]) @ Wout
+        ref.append(v)
+    G = esn.generate(60, prime=y[:200], prime_inputs=u[:200], inputs=u[200:260])
+    assert np.max(np.abs(G - np.array(ref))) <= 1e-12
+    with pytest.raises(ValueError, match="inputs: shape 0 x 0, need 60 x 1"):
+        esn.generate(60, prime=y[:200], prime_inputs=u[:200])
