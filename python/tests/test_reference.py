@@ -20,7 +20,7 @@ def series(T=700, seed=0):
 @pytest.mark.parametrize("fields", [
     dict(units=80, spectral_radius=0.9, leak=0.4, bias=0.3, input_scaling=0.6, ridge=1e-5, seed=3),
     dict(units=60, spectral_radius=0.95, leak=0.7, density=0.1, leak_form="over", ridge=1e-4, seed=4),
-    dict(units=50, spectral_radius=0.8, ridge=1e-6, seed=5,
+    dict(units=50, spectral_radius=0.8, ridge=1e-5, seed=5,
          pools=[{"fraction": 0.5, "rate": 0.1}, {"fraction": 0.5, "rate": 1.0}]),
 ])
 def test_states_and_predictions_equal_numpy(fields):
