@@ -139,6 +139,7 @@ PYBIND11_MODULE(_core, m) {
   // --- the model ---
   py::class_<Esn>(m, "Model", "rcnav::engine::Esn: reservoir weights, spec and (once trained) the readout")
       .def_static("from_spec", &Esn::generate, py::arg("spec"), py::arg("inputs"), py::arg("outputs"),
+                  py::call_guard<py::gil_scoped_release>(),
                   "Esn::generate: draws the weights from spec.seed (bit-identical for the same spec and sizes)")
       .def_static("from_weights",
           [](ReservoirSpec spec, const MatrixXd& W, const MatrixXd& Win, const MatrixXd& Wfb, const VectorXd& bias,
@@ -153,7 +154,7 @@ PYBIND11_MODULE(_core, m) {
             return Esn::from_weights(std::move(spec), std::move(w), outputs);
           },
           py::arg("spec"), py::arg("W"), py::arg("Win"), py::arg("Wfb"), py::arg("bias"), py::arg("leak"),
-          py::arg("outputs"))
+          py::arg("outputs"), py::call_guard<py::gil_scoped_release>())
       .def_static("load", [](const std::filesystem::path& dir) { return rcnav::engine::load_model(dir); },
                   py::arg("dir"), py::call_guard<py::gil_scoped_release>(),
                   "reads a model folder (rcnav::engine::load_model; format 1 and 2)")

@@ -142,16 +142,17 @@ def test_outputs_are_numpy_float64_time_along_rows():
     assert esn1.predict(U[:, 0]).shape == (200, 1)
 
 
-def test_the_gil_is_released_during_long_calls():
-    U = np.sin(0.1 * np.arange(10000))[:, None]
-    model = rcnav.Model.from_spec(rcnav.spec(size=200, seed=2), 1, 0)
-    started, done, counts = threading.Event(), threading.Event(), []
+def main_thread_runs_during(call):
+    """How often the main thread ran a Python loop while `call` ran in another thread, and how
+    long the call took. With the GIL held the main thread cannot run until the call returns
+    (checked: a call that holds it let the main thread run 5 times in 1 s)."""
+    started, done, took = threading.Event(), threading.Event(), []
 
     def work():
         started.set()
         t0 = time.perf_counter()
-        model.harvest(U)
-        counts.append(time.perf_counter() - t0)
+        call()
+        took.append(time.perf_counter() - t0)
         done.set()
 
     thread = threading.Thread(target=work)
@@ -162,8 +163,20 @@ def test_the_gil_is_released_during_long_calls():
         n += 1
         time.sleep(0.001)
     thread.join()
-    print(f"main thread ran {n} times during a {counts[0]:.2f} s harvest")
-    assert counts[0] > 0.05 and n >= 10
+    return n, took[0]
+
+
+def test_the_gil_is_released_during_long_calls():
+    model = rcnav.Model.from_spec(rcnav.spec(size=200, seed=2), 1, 0)
+    t0 = time.perf_counter()
+    model.harvest(np.zeros((2000, 1)))
+    rows = int(2000 * 0.5 / max(time.perf_counter() - t0, 1e-4))  # a call of about 0.5 s
+    U = np.sin(0.1 * np.arange(min(max(rows, 2000), 200000)))[:, None]
+    for name, call in [("harvest", lambda: model.harvest(U)),
+                       ("from_spec", lambda: rcnav.Model.from_spec(rcnav.spec(size=1000, seed=2), 1, 0))]:
+        n, took = main_thread_runs_during(call)
+        print(f"main thread ran {n} times during a {took:.2f} s {name}")
+        assert took > 0.1 and n >= 20
 
 
 def test_external_weights_and_float32_inputs():
