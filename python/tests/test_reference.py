@@ -214,3 +214,15 @@ def test_generate_with_external_inputs_equals_numpy():
     assert np.max(np.abs(G - np.array(ref))) <= 1e-12
     with pytest.raises(ValueError, match="inputs: shape 0 x 0, need 60 x 1"):
         esn.generate(60, prime=y[:200], prime_inputs=u[:200])
+
+
+def test_the_documented_defaults_are_the_engines():
+    """docs/python.md and ESN's docstring list the engine's ReservoirSpec defaults."""
+    d = rcnav.ESN.defaults()
+    assert {k: d[k] for k in ("size", "spectral_radius", "leak", "input_scaling", "reservoir_fraction",
+                              "input_fraction", "bias", "bias_scaling", "ridge", "seed", "warmup",
+                              "feedback")} == {
+        "size": "400", "spectral_radius": "0.99", "leak": "1.0", "input_scaling": "0.2",
+        "reservoir_fraction": "1.0", "input_fraction": "0.3", "bias": "false", "bias_scaling": "0.2",
+        "ridge": "1e-06", "seed": "1", "warmup": "100", "feedback": "false"}
+    assert rcnav.ESN().get_params() == d
