@@ -108,96 +108,116 @@ struct Condition {
 
 Side side_of_run(int run) { return run % 2 == 0 ? Side::Left : Side::Right; }
 
-}  // namespace
-
-ExperimentResult TmazeExperiment::run(const RunContext& context) const {
-  const Config& c = context.config;
-  const TmazeSettings s = TmazeSettings::from(c, context.reservoirs);
+struct Mazes {
   std::vector<sims::MapSpec> maps;
   std::vector<std::shared_ptr<const sims::WorldGeometry>> geos;
-  for (const auto& w : s.worlds) {
-    maps.push_back(sims::load_world(w));
-    geos.push_back(std::make_shared<const sims::WorldGeometry>(maps.back()));
-    (void)sims::sinar::TmazeLayout::from_map(maps.back());  // fails early on a map without T-maze regions
-  }
-  const std::size_t n_cond = s.worlds.size() * s.sensors.size();
-  std::vector<Condition> cond(n_cond);
-  const std::size_t n_noise = s.test_noise.size();
+};
 
-  // --- training data: rule-driver runs, alternating sign sides ---
+Mazes load_mazes(const TmazeSettings& s) {
+  Mazes m;
+  for (const auto& w : s.worlds) {
+    m.maps.push_back(sims::load_world(w));
+    m.geos.push_back(std::make_shared<const sims::WorldGeometry>(m.maps.back()));
+    (void)sims::sinar::TmazeLayout::from_map(m.maps.back());  // fails early on a map without T-maze regions
+  }
+  return m;
+}
+
+// Training data of condition k: rule-driver runs, alternating sign sides.
+void record_examples(const TmazeSettings& s, const Mazes& mz, std::size_t k, std::uint64_t seed, Condition& q) {
+  q.maze = k / s.sensors.size();
+  q.model = k % s.sensors.size();
+  const auto layout = sims::sinar::TmazeLayout::from_map(mz.maps[q.maze]);
+  sims::sinar::SinarSim sim(mz.geos[q.maze], s.robot(s.sensors[q.model], s.train_noise), 0);
+  for (int e = 0; e < s.episodes; ++e) {
+    const Side side = side_of_run(e);
+    sims::sinar::TmazeDriver driver(layout, side);
+    auto run = sims::sinar::run_tmaze_episode(sim, driver, side,
+                                              derive_seed(seed, {kData, q.maze, q.model, static_cast<std::uint64_t>(e)}),
+                                              s.max_steps, true, s.episode);
+    q.driver_steps.push_back(run.steps);
+    q.examples.push_back(std::move(run.recording));
+    q.example_sides.push_back(side);
+  }
+}
+
+// Reservoir r of condition `k`: trained on the condition's examples, then tested at every noise
+// level; fills q.wins[r] and q.ends[r] (and the example test run of reservoir 0).
+void train_and_test_reservoir(const TmazeSettings& s, const Mazes& mz, std::size_t k, std::size_t r, std::uint64_t seed,
+                              Condition& q) {
+  const InputLayout layout{s.sensors[q.model], true, false};
+  std::vector<MatrixXd> inputs, targets;
+  for (const auto& rec : q.examples) {
+    inputs.push_back(recording_inputs(rec, layout));
+    targets.push_back(recording_targets(rec, 2));
+  }
+  engine::ReservoirSpec spec = s.spec;
+  spec.seed = derive_seed(seed, {r, k});
+  engine::Esn esn = engine::Esn::generate(spec, layout.size(), 2);
+  esn.set_readout(engine::train_readout(esn, inputs, targets));
+  EsnController net = sinar_esn_controller(esn, layout);
+  for (std::size_t v = 0; v < s.test_noise.size(); ++v) {
+    sims::sinar::SinarSim sim(mz.geos[q.maze], s.robot(s.sensors[q.model], s.test_noise[v]), 0);
+    for (int run = 0; run < s.runs; ++run) {
+      const Side side = side_of_run(run);
+      auto out = sims::sinar::run_tmaze_episode(
+          sim, net, side, derive_seed(seed, {kTest, q.maze, q.model, r, v, static_cast<std::uint64_t>(run)}),
+          s.test_steps[q.maze], false, s.episode);
+      q.wins[r][v][side == Side::Left ? 0 : 1] += out.success ? 1 : 0;
+      const auto p = sim.pose();
+      q.ends[r][v].push_back({p.x, p.y, side == Side::Left ? 0.0 : 1.0});
+      if (r == 0 && v == 0 && run == 0) q.example_test = std::move(out.recording);
+    }
+  }
+}
+
+// Every condition's examples, then every (condition, reservoir) as an independent task.
+std::vector<Condition> run_conditions(const TmazeSettings& s, const Mazes& mz, const RunContext& context) {
+  const std::size_t n_cond = s.worlds.size() * s.sensors.size();
+  const auto n_res = static_cast<std::size_t>(s.reservoirs);
+  std::vector<Condition> cond(n_cond);
   tbb::parallel_for(std::size_t{0}, n_cond, [&](std::size_t k) {
     const SerialKernelScope serial;
-    Condition& q = cond[k];
-    q.maze = k / s.sensors.size();
-    q.model = k % s.sensors.size();
-    const auto layout = sims::sinar::TmazeLayout::from_map(maps[q.maze]);
-    sims::sinar::SinarSim sim(geos[q.maze], s.robot(s.sensors[q.model], s.train_noise), 0);
-    for (int e = 0; e < s.episodes; ++e) {
-      const Side side = side_of_run(e);
-      sims::sinar::TmazeDriver driver(layout, side);
-      auto run = sims::sinar::run_tmaze_episode(sim, driver, side, derive_seed(context.seed, {kData, q.maze, q.model,
-                                                                                             static_cast<std::uint64_t>(e)}),
-                                                s.max_steps, true, s.episode);
-      q.driver_steps.push_back(run.steps);
-      q.examples.push_back(std::move(run.recording));
-      q.example_sides.push_back(side);
-    }
+    record_examples(s, mz, k, context.seed, cond[k]);
   });
-
-  // --- reservoirs: every (condition, reservoir) is an independent task ---
   for (auto& q : cond) {
-    q.wins.assign(static_cast<std::size_t>(s.reservoirs), std::vector<std::array<int, 2>>(n_noise, {0, 0}));
-    q.ends.assign(static_cast<std::size_t>(s.reservoirs), std::vector<std::vector<std::array<double, 3>>>(n_noise));
+    q.wins.assign(n_res, std::vector<std::array<int, 2>>(s.test_noise.size(), {0, 0}));
+    q.ends.assign(n_res, std::vector<std::vector<std::array<double, 3>>>(s.test_noise.size()));
   }
   if (context.progress) context.progress->set_total(static_cast<std::int64_t>(n_cond) * s.reservoirs);
-  tbb::parallel_for(std::size_t{0}, n_cond * static_cast<std::size_t>(s.reservoirs), [&](std::size_t task) {
+  tbb::parallel_for(std::size_t{0}, n_cond * n_res, [&](std::size_t task) {
     const SerialKernelScope serial;
-    Condition& q = cond[task / static_cast<std::size_t>(s.reservoirs)];
-    const auto r = static_cast<std::size_t>(task % static_cast<std::size_t>(s.reservoirs));
-    const InputLayout layout{s.sensors[q.model], true, false};
-    std::vector<MatrixXd> inputs, targets;
-    for (const auto& rec : q.examples) {
-      inputs.push_back(recording_inputs(rec, layout));
-      targets.push_back(recording_targets(rec, 2));
-    }
-    engine::ReservoirSpec spec = s.spec;
-    spec.seed = derive_seed(context.seed, {r, task / static_cast<std::size_t>(s.reservoirs)});
-    engine::Esn esn = engine::Esn::generate(spec, layout.size(), 2);
-    esn.set_readout(engine::train_readout(esn, inputs, targets));
-    EsnController net = sinar_esn_controller(esn, layout);
-    for (std::size_t v = 0; v < n_noise; ++v) {
-      sims::sinar::SinarSim sim(geos[q.maze], s.robot(s.sensors[q.model], s.test_noise[v]), 0);
-      for (int run = 0; run < s.runs; ++run) {
-        const Side side = side_of_run(run);
-        auto out = sims::sinar::run_tmaze_episode(
-            sim, net, side, derive_seed(context.seed, {kTest, q.maze, q.model, r, v, static_cast<std::uint64_t>(run)}),
-            s.test_steps[q.maze], false, s.episode);
-        q.wins[r][v][side == Side::Left ? 0 : 1] += out.success ? 1 : 0;
-        const auto p = sim.pose();
-        q.ends[r][v].push_back({p.x, p.y, side == Side::Left ? 0.0 : 1.0});
-        if (r == 0 && v == 0 && run == 0) q.example_test = std::move(out.recording);
-      }
-    }
+    train_and_test_reservoir(s, mz, task / n_res, task % n_res, context.seed, cond[task / n_res]);
     if (context.progress) context.progress->advance();
   });
+  return cond;
+}
 
-  // --- rows: one per table cell (maze x model x side), per noise level ---
-  ExperimentResult result;
+// Per-reservoir success percentages of one condition, one side, one noise level.
+std::vector<double> success_pct(const TmazeSettings& s, std::size_t v, const Condition& q, int side) {
   const int half = s.runs / 2;
-  // pct[v][maze][model][side]: per-reservoir success percentages
-  auto pct = [&](std::size_t v, const Condition& q, int side) {
-    std::vector<double> p;
-    for (const auto& w : q.wins) p.push_back(100.0 * w[v][static_cast<std::size_t>(side)] / half);
-    return p;
-  };
-  for (std::size_t v = 0; v < n_noise; ++v) {
+  std::vector<double> p;
+  for (const auto& w : q.wins) p.push_back(100.0 * w[v][static_cast<std::size_t>(side)] / half);
+  return p;
+}
+
+// Mean of left and right success in one table cell.
+double cell_success(const TmazeSettings& s, const std::vector<Condition>& cond, std::size_t v, std::size_t maze,
+                    std::size_t model) {
+  const auto& q = cond[maze * s.sensors.size() + model];
+  return 0.5 * (make_statistic(success_pct(s, v, q, 0)).mean + make_statistic(success_pct(s, v, q, 1)).mean);
+}
+
+// One row per table cell (maze x model x side), per noise level.
+void add_success_rows(ExperimentResult& result, const Config& c, const TmazeSettings& s,
+                      const std::vector<Condition>& cond) {
+  for (std::size_t v = 0; v < s.test_noise.size(); ++v) {
     const double noise_pct = 100.0 * s.test_noise[v];
     const std::string tkey = fmt::format("thesis.pct_noise{:.0f}", noise_pct);
     const std::vector<double> thesis = c.has(tkey) ? c.numbers(tkey) : std::vector<double>{};
     for (const auto& q : cond)
       for (int side = 0; side < 2; ++side) {
-        const auto vals = pct(v, q, side);
-        const auto m = make_statistic(vals);
+        const auto m = make_statistic(success_pct(s, v, q, side));
         ResultRow row;
         row.experiment = "ch3.tmaze";
         row.metric = fmt::format("maze {}, {} sensors, {} goal, {:g} % noise", s.labels[q.maze], s.sensors[q.model],
@@ -215,6 +235,10 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
         result.rows.push_back(row);
       }
   }
+}
+
+void add_driver_rows(ExperimentResult& result, const Config& c, const TmazeSettings& s,
+                     const std::vector<Condition>& cond) {
   for (std::size_t m = 0; m < s.worlds.size(); ++m) {
     std::vector<double> steps;
     for (const auto& q : cond)
@@ -233,87 +257,109 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
     row.n = static_cast<int>(steps.size());
     result.rows.push_back(row);
   }
+}
 
-  // --- claims: compare mean(left, right) success cell by cell ---
-  auto cell = [&](std::size_t v, std::size_t maze, std::size_t model) {
-    const auto& q = cond[maze * s.sensors.size() + model];
-    return 0.5 * (make_statistic(pct(v, q, 0)).mean + make_statistic(pct(v, q, 1)).mean);
-  };
-  const auto model_of = [&](int n) {
-    return static_cast<std::size_t>(std::find(s.sensors.begin(), s.sensors.end(), n) - s.sensors.begin());
-  };
-  const std::size_t m3 = model_of(3), m7 = model_of(7);
-  if (m3 < s.sensors.size() && m7 < s.sensors.size()) {
-    bool pass = true;
-    std::string ev;
-    for (std::size_t v = 0; v < n_noise; ++v)
-      for (std::size_t m = 0; m < s.worlds.size(); ++m) {
-        const double a = cell(v, m, m3), b = cell(v, m, m7);
-        pass = pass && b > a;
-        ev += fmt::format("{}maze {} {:g} %: 7 sensors {:.0f} % vs 3 sensors {:.0f} %", ev.empty() ? "" : "; ", s.labels[m],
-                          100.0 * s.test_noise[v], b, a);
-      }
-    result.claims.push_back({"7 sensors beat 3 in the T-maze", pass, ev});
-  }
-  if (s.worlds.size() >= 2) {
-    bool pass = true;
-    std::string ev;
-    for (std::size_t v = 0; v < n_noise; ++v)
-      for (std::size_t k = 0; k < s.sensors.size(); ++k) {
-        const double a = cell(v, 0, k), b = cell(v, 1, k);
-        pass = pass && b < a;
-        ev += fmt::format("{}{} sensors {:g} %: maze {} {:.0f} % vs maze {} {:.0f} %", ev.empty() ? "" : "; ", s.sensors[k],
-                          100.0 * s.test_noise[v], s.labels[1], b, s.labels[0], a);
-      }
-    result.claims.push_back({"the longer T-maze is harder", pass, ev});
-  }
+std::size_t model_index(const TmazeSettings& s, int sensors) {
+  return static_cast<std::size_t>(std::find(s.sensors.begin(), s.sensors.end(), sensors) - s.sensors.begin());
+}
 
-  // --- figures: end positions (Figs 3.14, 3.15) and an example run (Fig. 3.12(a)) ---
-  if (!context.out_dir.empty()) {
-    const std::size_t model = m7 < s.sensors.size() ? m7 : s.sensors.size() - 1;
+// Cell by cell (maze x noise), mean(left, right) success of 7 sensors against 3.
+void add_sensor_claim(ExperimentResult& result, const TmazeSettings& s, const std::vector<Condition>& cond) {
+  const std::size_t m3 = model_index(s, 3), m7 = model_index(s, 7);
+  if (m3 >= s.sensors.size() || m7 >= s.sensors.size()) return;
+  bool pass = true;
+  std::string ev;
+  for (std::size_t v = 0; v < s.test_noise.size(); ++v)
     for (std::size_t m = 0; m < s.worlds.size(); ++m) {
-      const auto& q = cond[m * s.sensors.size() + model];
-      Series left{"left sign", {}, {}, "#000", true}, right{"right sign", {}, {}, "#c33", true};
-      for (const auto& per_res : q.ends)
-        for (const auto& e : per_res[0]) (e[2] < 0.5 ? left : right).x.push_back(e[0]), (e[2] < 0.5 ? left : right).y.push_back(e[1]);
-      const std::string fig = m == 0 ? "Fig. 3.14" : (m == 1 ? "Fig. 3.15" : "Fig.");
-      const std::string name = fmt::format("fig3_{}_endpoints_{}.svg", m == 0 ? 14 : 15 + static_cast<int>(m) - 1, s.labels[m]);
-      SvgPlot p(fmt::format("{}: end positions in maze {} ({} sensors, {:g} % noise, {} runs)", fig, s.labels[m],
-                            s.sensors[model], 100.0 * s.test_noise[0], s.reservoirs * s.runs),
-                "x (d.u.)", "y (d.u.)");
-      p.equal_aspect().add_segments(world_segments(maps[m])).add(std::move(left)).add(std::move(right));
-      p.save((context.out_dir / name).string(), 680, 420);
-      result.figures.push_back({name, fmt::format("{}: final robot positions in maze {}, by sign side", fig, s.labels[m])});
-
-      const std::string tname = fmt::format("fig3_12_trajectory_{}.svg", s.labels[m]);
-      SvgPlot t(fmt::format("Fig. 3.12(a): maze {}, left sign: network run (solid) and a training example", s.labels[m]),
-                "x (d.u.)", "y (d.u.)");
-      t.equal_aspect().add_segments(world_segments(maps[m]));
-      t.add(path_series(q.example_test, 0, q.example_test.size(), 1, "network", "#000"));
-      const auto& ex = q.examples.front();
-      auto ser = path_series(ex, 0, ex.size(), 1, "training example", "#888");
-      ser.points = true;
-      t.add(std::move(ser));
-      t.save((context.out_dir / tname).string(), 680, 420);
-      result.figures.push_back({tname, fmt::format("Fig. 3.12(a): a test trajectory in maze {} beside a training run", s.labels[m])});
+      const double a = cell_success(s, cond, v, m, m3), b = cell_success(s, cond, v, m, m7);
+      pass = pass && b > a;
+      ev += fmt::format("{}maze {} {:g} %: 7 sensors {:.0f} % vs 3 sensors {:.0f} %", ev.empty() ? "" : "; ", s.labels[m],
+                        100.0 * s.test_noise[v], b, a);
     }
-  }
+  result.claims.push_back({"7 sensors beat 3 in the T-maze", pass, ev});
+}
 
-  // --- details ---
+// Cell by cell (model x noise), maze B against maze A.
+void add_maze_claim(ExperimentResult& result, const TmazeSettings& s, const std::vector<Condition>& cond) {
+  if (s.worlds.size() < 2) return;
+  bool pass = true;
+  std::string ev;
+  for (std::size_t v = 0; v < s.test_noise.size(); ++v)
+    for (std::size_t k = 0; k < s.sensors.size(); ++k) {
+      const double a = cell_success(s, cond, v, 0, k), b = cell_success(s, cond, v, 1, k);
+      pass = pass && b < a;
+      ev += fmt::format("{}{} sensors {:g} %: maze {} {:.0f} % vs maze {} {:.0f} %", ev.empty() ? "" : "; ", s.sensors[k],
+                        100.0 * s.test_noise[v], s.labels[1], b, s.labels[0], a);
+    }
+  result.claims.push_back({"the longer T-maze is harder", pass, ev});
+}
+
+// End positions (Figs 3.14, 3.15) and an example run (Fig. 3.12(a)), per maze.
+void write_tmaze_figures(ExperimentResult& result, const TmazeSettings& s, const Mazes& mz,
+                         const std::vector<Condition>& cond, const std::filesystem::path& out_dir) {
+  const std::size_t m7 = model_index(s, 7);
+  const std::size_t model = m7 < s.sensors.size() ? m7 : s.sensors.size() - 1;
+  for (std::size_t m = 0; m < s.worlds.size(); ++m) {
+    const auto& q = cond[m * s.sensors.size() + model];
+    Series left{"left sign", {}, {}, "#000", true}, right{"right sign", {}, {}, "#c33", true};
+    for (const auto& per_res : q.ends)
+      for (const auto& e : per_res[0]) (e[2] < 0.5 ? left : right).x.push_back(e[0]), (e[2] < 0.5 ? left : right).y.push_back(e[1]);
+    const std::string fig = m == 0 ? "Fig. 3.14" : (m == 1 ? "Fig. 3.15" : "Fig.");
+    const std::string name = fmt::format("fig3_{}_endpoints_{}.svg", m == 0 ? 14 : 15 + static_cast<int>(m) - 1, s.labels[m]);
+    SvgPlot p(fmt::format("{}: end positions in maze {} ({} sensors, {:g} % noise, {} runs)", fig, s.labels[m],
+                          s.sensors[model], 100.0 * s.test_noise[0], s.reservoirs * s.runs),
+              "x (d.u.)", "y (d.u.)");
+    p.equal_aspect().add_segments(world_segments(mz.maps[m])).add(std::move(left)).add(std::move(right));
+    p.save((out_dir / name).string(), 680, 420);
+    result.figures.push_back({name, fmt::format("{}: final robot positions in maze {}, by sign side", fig, s.labels[m])});
+
+    const std::string tname = fmt::format("fig3_12_trajectory_{}.svg", s.labels[m]);
+    SvgPlot t(fmt::format("Fig. 3.12(a): maze {}, left sign: network run (solid) and a training example", s.labels[m]),
+              "x (d.u.)", "y (d.u.)");
+    t.equal_aspect().add_segments(world_segments(mz.maps[m]));
+    t.add(path_series(q.example_test, 0, q.example_test.size(), 1, "network", "#000"));
+    const auto& ex = q.examples.front();
+    auto ser = path_series(ex, 0, ex.size(), 1, "training example", "#888");
+    ser.points = true;
+    t.add(std::move(ser));
+    t.save((out_dir / tname).string(), 680, 420);
+    result.figures.push_back({tname, fmt::format("Fig. 3.12(a): a test trajectory in maze {} beside a training run", s.labels[m])});
+  }
+}
+
+nlohmann::json conditions_json(const TmazeSettings& s, const std::vector<Condition>& cond) {
   auto jc = nlohmann::json::array();
   for (const auto& q : cond) {
     nlohmann::json j = {{"maze", s.labels[q.maze]}, {"sensors", s.sensors[q.model]}, {"driver_steps", q.driver_steps}};
     auto jr = nlohmann::json::array();
     for (const auto& w : q.wins) {
       auto jn = nlohmann::json::array();
-      for (std::size_t v = 0; v < n_noise; ++v) jn.push_back({{"noise", s.test_noise[v]}, {"left_wins", w[v][0]}, {"right_wins", w[v][1]}});
+      for (std::size_t v = 0; v < s.test_noise.size(); ++v)
+        jn.push_back({{"noise", s.test_noise[v]}, {"left_wins", w[v][0]}, {"right_wins", w[v][1]}});
       jr.push_back(jn);
     }
     j["reservoirs"] = jr;
     jc.push_back(j);
   }
-  result.details["conditions"] = jc;
-  result.details["runs_per_side"] = half;
+  return jc;
+}
+
+}  // namespace
+
+ExperimentResult TmazeExperiment::run(const RunContext& context) const {
+  const Config& c = context.config;
+  const TmazeSettings s = TmazeSettings::from(c, context.reservoirs);
+  const Mazes mz = load_mazes(s);
+  const std::vector<Condition> cond = run_conditions(s, mz, context);
+
+  ExperimentResult result;
+  add_success_rows(result, c, s, cond);
+  add_driver_rows(result, c, s, cond);
+  add_sensor_claim(result, s, cond);
+  add_maze_claim(result, s, cond);
+  if (!context.out_dir.empty()) write_tmaze_figures(result, s, mz, cond, context.out_dir);
+  result.details["conditions"] = conditions_json(s, cond);
+  result.details["runs_per_side"] = s.runs / 2;
   return result;
 }
 
