@@ -14,6 +14,7 @@
 
 #include "behaviour_criterion.hpp"
 #include "network_controllers.hpp"
+#include "recna_claims.hpp"
 #include "recna_figures.hpp"
 #include "recna_runs.hpp"
 #include "recna_settings.hpp"
@@ -402,11 +403,9 @@ void add_teacher_rows(ExperimentResult& result, const RecnaSettings& s, const Te
 }
 
 void add_collision_trend_claim(ExperimentResult& result, const RecnaSettings& s, const std::vector<PerSize>& per) {
-  std::string ev;
-  for (std::size_t i = 0; i < s.sizes.size(); ++i)
-    ev += fmt::format("{}n_r={}: {:.1f}", i ? ", " : "", s.sizes[i], mean_of(per[i].collisions));
-  const bool pass = s.sizes.size() >= 2 && mean_of(per.back().collisions) < mean_of(per.front().collisions);
-  result.claims.push_back({"more reservoir units give fewer collisions", pass, "mean collisions " + ev});
+  std::vector<std::vector<double>> collisions;
+  for (const auto& p : per) collisions.push_back(p.collisions);
+  result.claims.push_back(collision_trend_claim(s.sizes, collisions));
 }
 
 void add_reliability_claim(ExperimentResult& result, const RecnaSettings& s, const std::vector<PerSize>& per) {

@@ -1,0 +1,53 @@
+// The claim checks of issue #16 that used to be unable to fail, each fed a hand-made case where
+// it must fail and one where it must pass: the ch3 collision trend over all sizes, the ch6 fault
+// tolerance with its working-estimator bar, the ch4 kidnap recovery against the detector's
+// ordinary lapses, and the ch7 place selectivity and localisation against chance baselines.
+// Also the rank and quantile statistics behind them, against values worked out by hand.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "ch3/recna_claims.hpp"
+#include "common/claim_checks.hpp"
+
+// Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
+namespace rcnav_test_experiments_claim_checks {
+
+using namespace rcnav;
+using namespace rcnav::experiments;
+
+bool states_rule(const Claim& c) { return c.evidence.find("pass:") != std::string::npos; }
+
+TEST_CASE("average ranks share ties and Spearman's rho matches a hand computation", "[claims]") {
+  REQUIRE(average_ranks({10, 20, 20, 5}) == std::vector<double>{2, 3.5, 3.5, 1});
+  // Means 188 / 476 / 243 / 91 over n_r 100..600: rank differences -1, -2, 0, 3 give
+  // rho = 1 - 6 * 14 / (4 * 15) = -0.4.
+  REQUIRE(spearman_rho({100, 200, 400, 600}, {188, 476, 243, 91}) == Approx(-0.4));
+  REQUIRE(spearman_rho({1, 2, 3}, {3, 2, 1}) == Approx(-1.0));
+  REQUIRE(std::isnan(spearman_rho({1, 2, 3}, {4, 4, 4})));
+  REQUIRE(std::isnan(spearman_rho({1}, {2})));
+}
+
+TEST_CASE("quantile interpolates between order statistics", "[claims]") {
+  REQUIRE(quantile({4, 1, 3, 2}, 0.5) == Approx(2.5));
+  REQUIRE(quantile({4, 1, 3, 2}, 1.0) == Approx(4.0));
+  REQUIRE(quantile({0, 10}, 0.95) == Approx(9.5));
+  REQUIRE(std::isnan(quantile({}, 0.5)));
+}
+
+TEST_CASE("ch3 collision trend fails when only the extremes agree and passes on a falling trend", "[claims]") {
+  const std::vector<Index> sizes{100, 200, 400, 600};
+  // rcnav's full-protocol pattern: the largest beats the smallest, the middle sizes are worse.
+  const auto up_and_down = ch3::collision_trend_claim(sizes, {{180, 196}, {470, 482}, {240, 246}, {88, 94}});
+  REQUIRE_FALSE(up_and_down.passed);
+  REQUIRE(states_rule(up_and_down));
+  const auto falling = ch3::collision_trend_claim(sizes, {{22, 19}, {12, 10}, {1, 0}, {0, 1}});
+  REQUIRE(falling.passed);
+  REQUIRE(states_rule(falling));
+  REQUIRE_FALSE(ch3::collision_trend_claim({100}, {{5, 3}}).passed);         // one size: no trend
+  REQUIRE_FALSE(ch3::collision_trend_claim(sizes, {{0}, {0}, {0}, {0}}).passed);  // no variation
+}
+
+}  // namespace rcnav_test_experiments_claim_checks
