@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ch3/recna_claims.hpp"
+#include "ch6/faulttol_claim.hpp"
 #include "common/claim_checks.hpp"
 
 // Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
@@ -48,6 +49,21 @@ TEST_CASE("ch3 collision trend fails when only the extremes agree and passes on 
   REQUIRE(states_rule(falling));
   REQUIRE_FALSE(ch3::collision_trend_claim({100}, {{5, 3}}).passed);         // one size: no trend
   REQUIRE_FALSE(ch3::collision_trend_claim(sizes, {{0}, {0}, {0}, {0}}).passed);  // no variation
+}
+
+TEST_CASE("ch6 fault tolerance needs a working estimator at k = 0 before comparing curves", "[claims]") {
+  const ch6::FaultToleranceRule rule{0.5, 2, 0.5};
+  const std::vector<int> ks{0, 2, 4};
+  // GRC far below RC at every k, but neither estimates anything with all sensors intact.
+  const auto broken = ch6::fault_tolerance_claim(ks, {1.04, 2.0, 3.0}, {1.06, 0.6, 0.6}, rule);
+  REQUIRE_FALSE(broken.passed);
+  REQUIRE(states_rule(broken));
+  const auto working = ch6::fault_tolerance_claim(ks, {0.2, 2.0, 3.0}, {0.25, 0.6, 0.6}, rule);
+  REQUIRE(working.passed);
+  // A working estimator whose GRC degrades as much as RC still fails.
+  REQUIRE_FALSE(ch6::fault_tolerance_claim(ks, {0.2, 2.0, 3.0}, {0.25, 1.5, 0.6}, rule).passed);
+  // No k = 0 run: nothing shows the estimator works.
+  REQUIRE_FALSE(ch6::fault_tolerance_claim({2, 4}, {2.0, 3.0}, {0.6, 0.6}, rule).passed);
 }
 
 }  // namespace rcnav_test_experiments_claim_checks

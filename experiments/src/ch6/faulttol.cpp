@@ -12,6 +12,7 @@
 #include "common/protocol.hpp"
 #include "common/sinar_recording.hpp"
 #include "ch6/ch6_common.hpp"
+#include "ch6/faulttol_claim.hpp"
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/grc.hpp"
@@ -48,8 +49,10 @@ class FaultTolerance final : public CatalogueExperiment {
     const Split split = read_split(cfg, spec0.warmup);
     const int runs = static_cast<int>(cfg.integer_in("faults.runs", 1, 100000));
     const bool readout_nodes = cfg.boolean("grc.readout_nodes");
-    const double claim_ratio = cfg.number_in("claims.max_ratio", 0.0, 1.0);
-    const auto claim_from = cfg.integer_in("claims.from_k", 0, 1000);
+    FaultToleranceRule rule;
+    rule.max_ratio = cfg.number_in("claims.max_ratio", 0.0, 1.0);
+    rule.from_k = cfg.integer_in("claims.from_k", 0, 1000);
+    rule.working_nmse = cfg.number_in("claims.working_nmse", 0.0, 10.0);
     const int n_res = reservoir_count(c);
     const int dt = spec0.downsample;
     const auto geometry = load_geometry(cfg);
@@ -155,19 +158,7 @@ class FaultTolerance final : public CatalogueExperiment {
       res.rows.push_back(make_row(id(), fmt::format("plain RC test NMSE, {} broken", ks[ki]), "NMSE", sa, cfg, ""));
       res.rows.push_back(make_row(id(), fmt::format("GRC test NMSE, {} broken", ks[ki]), "NMSE", sb, cfg, ""));
     }
-    // "GRC's error stays well below plain RC's as k grows": at every k >= from_k, GRC's mean
-    // NMSE is at most max_ratio times RC's.
-    bool ok = false;
-    std::string evidence;
-    for (std::size_t ki = 0; ki < ks.size(); ++ki) {
-      if (ks[ki] < claim_from) continue;
-      const double ratio = mean_grc[ki] / mean_rc[ki];
-      ok = (evidence.empty() ? true : ok) && std::isfinite(ratio) && ratio <= claim_ratio;
-      evidence += fmt::format("{}k={}: GRC/RC = {:.3f}", evidence.empty() ? "" : "; ", ks[ki], ratio);
-    }
-    res.claims.push_back({fmt::format("GRC's error stays well below plain RC's as k grows (GRC <= {} x RC for k >= {})",
-                                      claim_ratio, claim_from),
-                          ok && !evidence.empty(), evidence});
+    res.claims.push_back(fault_tolerance_claim(ks, mean_rc, mean_grc, rule));
 
     SvgPlot plot("Fig. 6.11: pose NMSE vs broken sensors in S5", "broken sensors k", "test NMSE (log)");
     plot.log_y();
