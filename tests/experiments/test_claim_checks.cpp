@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ch3/recna_claims.hpp"
+#include "ch4/kidnap_recovery.hpp"
 #include "ch6/faulttol_claim.hpp"
 #include "common/claim_checks.hpp"
 
@@ -64,6 +65,26 @@ TEST_CASE("ch6 fault tolerance needs a working estimator at k = 0 before compari
   REQUIRE_FALSE(ch6::fault_tolerance_claim(ks, {0.2, 2.0, 3.0}, {0.25, 1.5, 0.6}, rule).passed);
   // No k = 0 run: nothing shows the estimator works.
   REQUIRE_FALSE(ch6::fault_tolerance_claim({2, 4}, {2.0, 3.0}, {0.6, 0.6}, rule).passed);
+}
+
+TEST_CASE("ch4 ordinary recovery steps start at error runs outside the kidnap episodes", "[claims]") {
+  // truth all 1; pred wrong at steps 2-3 and 10-13 (the kidnap at 9 ends at its recovery, 14).
+  std::vector<int> truth(20, 1), pred(20, 1);
+  pred[2] = pred[3] = 0;
+  for (int t = 10; t < 14; ++t) pred[static_cast<std::size_t>(t)] = 0;
+  const auto ordinary = ch4::ordinary_recovery_steps(truth, pred, {9}, {14}, 2);
+  // One ordinary error run, from step 2: correct from step 4 on, 2 steps after its start.
+  REQUIRE(ordinary == std::vector<double>{2});
+}
+
+TEST_CASE("ch4 kidnap recovery fails when it takes longer than the detector's ordinary lapses", "[claims]") {
+  const std::vector<double> ordinary{10, 12, 15, 20, 25, 30, 40, 50, 60, 80};
+  const auto slow = ch4::kidnap_recovery_claim({30, 900}, ordinary, 50);
+  REQUIRE_FALSE(slow.passed);
+  REQUIRE(states_rule(slow));
+  REQUIRE(ch4::kidnap_recovery_claim({30, 45}, ordinary, 50).passed);
+  REQUIRE_FALSE(ch4::kidnap_recovery_claim({30, -1}, ordinary, 50).passed);   // one never recovers
+  REQUIRE_FALSE(ch4::kidnap_recovery_claim({30}, {10, 12}, 50).passed);       // too few ordinary runs
 }
 
 }  // namespace rcnav_test_experiments_claim_checks

@@ -131,9 +131,11 @@ class KidnapS6 final : public CatalogueExperiment {
           .save((c.out_dir / file).string());
       res.figures.push_back({file, fmt::format("Fig. 4.17({}): occupancy grid after kidnap {}", static_cast<char>('a' + i), i + 1)});
     }
-    res.claims.push_back({"the detector recovers after every kidnapping without being trained on it (reservoir 0)",
-                          std::all_of(rec[0].begin(), rec[0].end(), [](const Recovery& r) { return r.steps >= 0; }),
-                          kidnaps.dump()});
+    // Reservoir 0's kidnap episodes end at their recovery; its other error runs are the yardstick.
+    std::vector<long> kidnap_at(at.begin(), at.end()), episode_ends, kidnap_steps;
+    for (const auto& r : rec[0]) episode_ends.push_back(r.end), kidnap_steps.push_back(r.steps);
+    const auto ordinary = ordinary_recovery_steps(truth, pred0[0], kidnap_at, episode_ends, confirm);
+    res.claims.push_back(kidnap_recovery_claim(kidnap_steps, ordinary, confirm));
     res.details = {{"kidnaps_reservoir0", kidnaps}, {"test_steps", test_steps}};
     return res;
   }
