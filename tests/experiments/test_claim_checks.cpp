@@ -12,6 +12,7 @@
 #include "ch3/recna_claims.hpp"
 #include "ch4/kidnap_recovery.hpp"
 #include "ch6/faulttol_claim.hpp"
+#include "ch7/sfa_claims.hpp"
 #include "common/claim_checks.hpp"
 
 // Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
@@ -85,6 +86,38 @@ TEST_CASE("ch4 kidnap recovery fails when it takes longer than the detector's or
   REQUIRE(ch4::kidnap_recovery_claim({30, 45}, ordinary, 50).passed);
   REQUIRE_FALSE(ch4::kidnap_recovery_claim({30, -1}, ordinary, 50).passed);   // one never recovers
   REQUIRE_FALSE(ch4::kidnap_recovery_claim({30}, {10, 12}, 50).passed);       // too few ordinary runs
+}
+
+TEST_CASE("ch7 spatial sparsity: one active cell scores 1 over the cells and a flat unit 1", "[claims]") {
+  // Four cells, one row each. Unit 0 active in cell 2 only; unit 1 the same in every cell; unit 2
+  // a sign-flipped place cell (its larger pole negative); unit 3 a graded ramp.
+  MatrixXd a(4, 4);
+  a << 0, 1, 0, 0,  //
+      0, 1, 0, 1,   //
+      3, 1, -3, 2,  //
+      0, 1, 0, 3;
+  const auto s = ch7::spatial_sparsity(a, {0, 1, 2, 3}, 4);
+  REQUIRE(s(0) == Approx(0.25));
+  REQUIRE(s(1) == Approx(1.0));
+  REQUIRE(s(2) == Approx(0.25));
+  // Ramp r = 0, 1/3, 2/3, 1: (mean r)^2 / mean r^2 = 0.25 / (14 / 36) = 9 / 14.
+  REQUIRE(s(3) == Approx(9.0 / 14.0));
+}
+
+TEST_CASE("ch7 selectivity claim follows the sparsity of both unit sets", "[claims]") {
+  const auto fails = ch7::selectivity_claim("S6", {0.30, 0.32}, {0.20, 0.22});
+  REQUIRE_FALSE(fails.passed);
+  REQUIRE(states_rule(fails));
+  REQUIRE(ch7::selectivity_claim("S6", {0.10, 0.12}, {0.20, 0.22}).passed);
+}
+
+TEST_CASE("ch7 localisation must beat every chance baseline of the same run by half", "[claims]") {
+  // The old rule (a quarter of a 1000 d.u. diagonal) passed 240 d.u.; a constant guess did 270.
+  const auto near_chance = ch7::localisation_claim("S6", 240.0, {478.0, 365.0, 270.0});
+  REQUIRE_FALSE(near_chance.passed);
+  REQUIRE(states_rule(near_chance));
+  REQUIRE(ch7::localisation_claim("S6", 72.0, {478.0, 365.0, 270.0}).passed);
+  REQUIRE_FALSE(ch7::localisation_claim("S6", NAN, {478.0, 365.0, 270.0}).passed);
 }
 
 }  // namespace rcnav_test_experiments_claim_checks

@@ -1,5 +1,7 @@
 #include "ch7/rc_sfa.hpp"
 
+#include "ch7/sfa_claims.hpp"
+
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -19,6 +21,35 @@ double median(VectorXd v) {
   std::sort(v.data(), v.data() + v.size());
   const Index n = v.size();
   return n % 2 == 1 ? v(n / 2) : 0.5 * (v(n / 2 - 1) + v(n / 2));
+}
+
+const std::uint64_t kShuffle = hash_name("ch7.rc_sfa/shuffled test activity");
+
+// Mean error of guessing the same position at every step.
+double constant_guess_error(const Eigen::Vector2d& guess, const MatrixXd& truth) {
+  MatrixXd guesses(truth.rows(), 2);
+  guesses.col(0).setConstant(guess(0));
+  guesses.col(1).setConstant(guess(1));
+  return engine::mean_euclidean_error(guesses, truth);
+}
+
+// The decoder without activity: the centre of its most visited training cell.
+double prior_only_error(const engine::PlaceCellDecoder& dec, const MatrixXd& truth) {
+  Index best = 0;
+  dec.prior().maxCoeff(&best);
+  return constant_guess_error(dec.cell_centre(best), truth);
+}
+
+// A copy of y with rows [begin, end) in a random order (Fisher-Yates): the activity keeps its
+// values and statistics but no longer belongs to the time, and so the place, it was recorded at.
+MatrixXd shuffle_rows(const MatrixXd& y, Index begin, Index end, std::uint64_t seed) {
+  MatrixXd out = y;
+  Rng rng(seed);
+  for (Index i = end - 1; i > begin; --i) {
+    const auto j = begin + static_cast<Index>(rng.below(static_cast<std::uint64_t>(i - begin + 1)));
+    out.row(i).swap(out.row(j));
+  }
+  return out;
 }
 
 }  // namespace
@@ -118,9 +149,29 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
     unvisited += ica_dec.visits()(ica_dec.cell_of(truth(t, 0), truth(t, 1))) == 0 ? 1 : 0;
   o.test_unvisited = test_rows > 0 ? static_cast<double>(unvisited) / static_cast<double>(test_rows) : 0.0;
   o.sfa_error = engine::mean_euclidean_error(decode_held(sfa_dec, y_sfa), truth);
+  o.prior_only_error = prior_only_error(ica_dec, truth);
+  const Index train_rows_a = a_rows_end - first, train_rows_b = T - b_rows_begin;
+  const Eigen::Vector2d mean_position =
+      ((positions.middleRows(first, train_rows_a).colwise().sum() + positions.middleRows(b_rows_begin, train_rows_b).colwise().sum()) /
+       static_cast<double>(train_rows_a + train_rows_b)).transpose();
+  o.mean_position_error = constant_guess_error(mean_position, truth);
+  o.shuffled_error = engine::mean_euclidean_error(
+      decode_held(ica_dec, shuffle_rows(y_ica, test_begin, block.end, derive_seed(seed, {kShuffle}))), truth);
   o.ica_selectivity_all = ica_dec.place_selectivity();
   o.ica_selectivity = median(o.ica_selectivity_all);
   o.sfa_selectivity = median(sfa_dec.place_selectivity());
+  const auto sparsity = [&](const MatrixXd& up) {
+    std::vector<Index> cells;
+    const auto add_cells = [&](Index a, Index b) {
+      for (Index t = a; t < b; ++t) cells.push_back(ica_dec.cell_of(positions(t, 0), positions(t, 1)));
+    };
+    add_cells(first, a_rows_end);
+    add_cells(b_rows_begin, T);
+    if (b_rows_begin == T) return median(spatial_sparsity(up.middleRows(first, a_rows_end - first), cells, ica_dec.cells()));
+    return median(spatial_sparsity(training_rows(up, first, a_rows_end, b_rows_begin, T), cells, ica_dec.cells()));
+  };
+  o.ica_sparsity = sparsity(ica_up);
+  o.sfa_sparsity = sparsity(sfa_up);
   o.sfa_test = sfa_up.middleRows(test_first, test_rows);
   o.ica_test = ica_up.middleRows(test_first, test_rows);
   o.ica_fields = ica_dec.place_fields();

@@ -41,8 +41,17 @@ struct RcSfaOutcome {
   double ica_error = 0.0;        // mean Euclidean error on the test rows (d.u.)
   double test_unvisited = 0.0;   // fraction of test rows in decoder cells no training row visited
   double sfa_error = 0.0;        // the same, decoding from the SFA units
+  // Chance baselines on the same test rows: the decoder with no activity (the prior's most
+  // visited cell every step), the decoder on the test activity shuffled in time (each decoded
+  // position a real place, unrelated to where the robot is), and the best-placed constant guess
+  // without a decoder (the mean training position).
+  double prior_only_error = 0.0;
+  double shuffled_error = 0.0;
+  double mean_position_error = 0.0;
   double ica_selectivity = 0.0;  // median place selectivity of the ICA units
   double sfa_selectivity = 0.0;  // ... of the SFA units
+  double ica_sparsity = 0.0;     // median spatial sparsity of the ICA units (sfa_claims.hpp), training rows
+  double sfa_sparsity = 0.0;     // ... of the SFA units
   VectorXd ica_selectivity_all;  // per ICA unit
   MatrixXd ica_fields;           // cells x n_ICA place fields (decoder's, training data)
   Index grid_x = 0, grid_y = 0;

@@ -16,6 +16,7 @@
 #include "common/sinar_recording.hpp"
 #include "rcnav/experiments/registry.hpp"
 #include "ch7/rc_sfa.hpp"
+#include "ch7/sfa_claims.hpp"
 #include "rcnav/experiments/configs.hpp"
 #include "rcnav/experiments/svg_plot.hpp"
 #include "rcnav/kernels/error.hpp"
@@ -307,15 +308,26 @@ class RcSfaExperiment final : public CatalogueExperiment {
     res.rows.push_back(make_row(id(), "median place selectivity of ICA units (fraction of visited cells above half range)",
                                      "fraction", ica_sel, cfg, ""));
     res.rows.push_back(make_row(id(), "median place selectivity of SFA units", "fraction", sfa_sel, cfg, ""));
-    res.claims.push_back({"ICA units are more place-selective than SFA units (" + env_ + ")",
-                          ica_sel.mean < sfa_sel.mean,
-                          fmt::format("median selectivity ICA {:.3f} vs SFA {:.3f} (smaller = more selective; {} reservoirs)",
-                                      ica_sel.mean, sfa_sel.mean, ica_sel.n)});
+    const Statistic ica_sparse = stat_over(o, [](const auto& x) { return x.ica_sparsity; });
+    const Statistic sfa_sparse = stat_over(o, [](const auto& x) { return x.sfa_sparsity; });
+    res.rows.push_back(make_row(id(), "median spatial sparsity of ICA units (rectified, peak-normalised fields)",
+                                "fraction", ica_sparse, cfg, ""));
+    res.rows.push_back(make_row(id(), "median spatial sparsity of SFA units (rectified, peak-normalised fields)",
+                                "fraction", sfa_sparse, cfg, ""));
+    std::vector<double> ica_sparsity, sfa_sparsity;
+    for (const auto& x : o) ica_sparsity.push_back(x.ica_sparsity), sfa_sparsity.push_back(x.sfa_sparsity);
+    res.claims.push_back(selectivity_claim(env_, ica_sparsity, sfa_sparsity));
     const Statistic ica_err = stat_over(o, [](const auto& x) { return x.ica_error; });
-    const double arena = std::hypot(map.width, map.height);
-    res.claims.push_back({"the ICA place cells localise the robot (" + env_ + ")", ica_err.mean < 0.25 * arena,
-                          fmt::format("mean test error {:.1f} d.u. vs {:.1f} d.u. = a quarter of the arena's diagonal",
-                                      ica_err.mean, 0.25 * arena)});
+    const Statistic prior_err = stat_over(o, [](const auto& x) { return x.prior_only_error; });
+    const Statistic shuffled_err = stat_over(o, [](const auto& x) { return x.shuffled_error; });
+    res.rows.push_back(make_row(id(), "chance baseline: test position error with no activity (prior only)", "d.u.",
+                                prior_err, cfg, ""));
+    res.rows.push_back(make_row(id(), "chance baseline: test position error on time-shuffled ICA activity", "d.u.",
+                                shuffled_err, cfg, ""));
+    const Statistic mean_pos_err = stat_over(o, [](const auto& x) { return x.mean_position_error; });
+    res.rows.push_back(make_row(id(), "chance baseline: test position error of a constant guess at the mean training position",
+                                "d.u.", mean_pos_err, cfg, ""));
+    res.claims.push_back(localisation_claim(env_, ica_err.mean, {prior_err.mean, shuffled_err.mean, mean_pos_err.mean}));
 
     if (cfg.has("compare.map")) {
       Config static_cfg = cfg;
