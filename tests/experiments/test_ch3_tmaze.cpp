@@ -26,10 +26,18 @@ TEST_CASE("ch3.tmaze runs end to end on a tiny configuration", "[ch3][tmaze]") {
   RunContext ctx{c, Protocol::Full, dir, 11, 0, nullptr, "ch3.tmaze"};
   const auto r = e.run(ctx);
 
-  // 2 noise levels x 2 mazes x 2 robot models x 2 sides, plus the driver's run length per maze.
-  REQUIRE(r.rows.size() == 16 + 2);
-  int with_thesis = 0;
+  // 2 noise levels x 2 mazes x 2 robot models x 2 sides, the driver's run length per maze, and
+  // the cue-to-turn gap per maze and model (first noise level).
+  REQUIRE(r.rows.size() == 16 + 2 + 4);
+  int with_thesis = 0, gap_rows = 0;
   for (const auto& row : r.rows) {
+    if (row.metric.rfind("cue-to-turn gap", 0) == 0) {
+      ++gap_rows;
+      REQUIRE(row.unit == "steps");
+      REQUIRE(row.thesis.has_value() == (row.metric.find("7 sensors") != std::string::npos));
+      if (row.n > 0) REQUIRE(row.rcnav_mean >= 1.0);  // a turn after the last sighting, never at it
+      continue;
+    }
     REQUIRE(std::isfinite(row.rcnav_mean));
     if (row.unit == "%") {
       REQUIRE(row.rcnav_mean >= 0.0);
@@ -43,10 +51,12 @@ TEST_CASE("ch3.tmaze runs end to end on a tiny configuration", "[ch3][tmaze]") {
     }
   }
   REQUIRE(with_thesis == 16);
+  REQUIRE(gap_rows == 4);
   // Success percentages are multiples of 100 / (runs / 2) for each reservoir.
-  REQUIRE(r.claims.size() == 2);
+  REQUIRE(r.claims.size() == 3);
   REQUIRE(r.claims[0].text == "7 sensors beat 3 in the T-maze");
   REQUIRE(r.claims[1].text == "the longer T-maze is harder");
+  REQUIRE(r.claims[2].text.find("cue-to-turn gap") != std::string::npos);
   REQUIRE(r.figures.size() == 4);
   for (const auto& f : r.figures) REQUIRE(fs::exists(dir / f.file));
   REQUIRE(r.details["conditions"].size() == 4);

@@ -10,10 +10,13 @@
 #include <vector>
 
 #include "ch3/recna_claims.hpp"
+#include "ch3/tmaze_gap.hpp"
 #include "ch4/kidnap_recovery.hpp"
 #include "ch6/faulttol_claim.hpp"
 #include "ch7/sfa_claims.hpp"
 #include "common/claim_checks.hpp"
+#include "rcnav/sims/colour.hpp"
+#include "rcnav/sims/recording.hpp"
 
 // Each test file in its own namespace: the suite is compiled in unity batches (tests/CMakeLists.txt).
 namespace rcnav_test_experiments_claim_checks {
@@ -118,6 +121,33 @@ TEST_CASE("ch7 localisation must beat every chance baseline of the same run by h
   REQUIRE(states_rule(near_chance));
   REQUIRE(ch7::localisation_claim("S6", 72.0, {478.0, 365.0, 270.0}).passed);
   REQUIRE_FALSE(ch7::localisation_claim("S6", NAN, {478.0, 365.0, 270.0}).passed);
+}
+
+// A T-maze recording: colour sensor 1 sees the red sign at steps < sign_until (blue walls
+// otherwise), and the commanded turn of step t is turns[t].
+sims::Recording tmaze_recording(int sign_until, const std::vector<double>& turns) {
+  sims::Recording rec(2, 2);
+  const double d[2] = {0.5, 0.5};
+  for (int t = 0; t < static_cast<int>(turns.size()); ++t) {
+    const double c[2] = {sims::colour_code(sims::Colour::Blue),
+                         sims::colour_code(t < sign_until ? sims::Colour::Red : sims::Colour::Blue)};
+    sims::Observation obs;
+    obs.distance = {d, 2};
+    obs.colour = {c, 2};
+    obs.step = t;
+    const sims::Action a{turns[static_cast<std::size_t>(t)], 1.0};
+    rec.append(obs, a, a, sims::Labels{}, sims::StepOutcome{});
+  }
+  return rec;
+}
+
+TEST_CASE("ch3 cue-to-turn gap runs from the last sign sighting to the first turn toward the goal", "[claims]") {
+  // Sign last seen at step 2; a small left correction at 4, the left turn starts at 6.
+  const auto rec = tmaze_recording(3, {0, 0, 0, 0, 2.0, -6.0, 5.0, 5.0});
+  REQUIRE(ch3::cue_to_turn_gap(rec, true, 4.5) == 4);
+  REQUIRE(ch3::cue_to_turn_gap(rec, false, 4.5) == 3);  // the -6 deg step turns right
+  REQUIRE_FALSE(ch3::cue_to_turn_gap(tmaze_recording(0, {5.0, 5.0}), true, 4.5).has_value());  // never seen
+  REQUIRE_FALSE(ch3::cue_to_turn_gap(tmaze_recording(3, {0, 0, 0, 1.0}), true, 4.5).has_value());  // no turn
 }
 
 }  // namespace rcnav_test_experiments_claim_checks

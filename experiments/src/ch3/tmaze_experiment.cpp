@@ -10,6 +10,7 @@
 #include "network_controllers.hpp"
 #include "plots.hpp"
 #include "recording_data.hpp"
+#include "tmaze_gap.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/readout.hpp"
 #include "rcnav/experiments/configs.hpp"
@@ -104,7 +105,13 @@ struct Condition {
   std::vector<std::vector<std::array<int, 2>>> wins;
   std::vector<std::vector<std::vector<std::array<double, 3>>>> ends;  // x, y, side
   sims::Recording example_test;  // reservoir 0, first left run, first noise level
+  // [reservoir][noise] -> cue-to-turn gaps (steps) of the successful runs (tmaze_gap.hpp).
+  std::vector<std::vector<std::vector<double>>> gaps;
 };
+
+// A turn command this large toward the goal's side starts the turn: the rule driver's turning
+// rate at the junction, which the network learnt to imitate.
+double turn_start_deg() { return sims::sinar::TmazeDriverOptions{}.turn_rate_deg; }
 
 Side side_of_run(int run) { return run % 2 == 0 ? Side::Left : Side::Right; }
 
@@ -164,6 +171,9 @@ void train_and_test_reservoir(const TmazeSettings& s, const Mazes& mz, std::size
           sim, net, side, derive_seed(seed, {kTest, q.maze, q.model, r, v, static_cast<std::uint64_t>(run)}),
           s.test_steps[q.maze], false, s.episode);
       q.wins[r][v][side == Side::Left ? 0 : 1] += out.success ? 1 : 0;
+      if (out.success)
+        if (const auto gap = cue_to_turn_gap(out.recording, side == Side::Left, turn_start_deg()))
+          q.gaps[r][v].push_back(static_cast<double>(*gap));
       const auto p = sim.pose();
       q.ends[r][v].push_back({p.x, p.y, side == Side::Left ? 0.0 : 1.0});
       if (r == 0 && v == 0 && run == 0) q.example_test = std::move(out.recording);
@@ -183,6 +193,7 @@ std::vector<Condition> run_conditions(const TmazeSettings& s, const Mazes& mz, c
   for (auto& q : cond) {
     q.wins.assign(n_res, std::vector<std::array<int, 2>>(s.test_noise.size(), {0, 0}));
     q.ends.assign(n_res, std::vector<std::vector<std::array<double, 3>>>(s.test_noise.size()));
+    q.gaps.assign(n_res, std::vector<std::vector<double>>(s.test_noise.size()));
   }
   if (context.progress) context.progress->set_total(static_cast<std::int64_t>(n_cond) * s.reservoirs);
   tbb::parallel_for(std::size_t{0}, n_cond * n_res, [&](std::size_t task) {
@@ -259,6 +270,34 @@ void add_driver_rows(ExperimentResult& result, const Config& c, const TmazeSetti
   }
 }
 
+// Cue-to-turn gaps of every successful run of condition q at noise level v (all reservoirs).
+std::vector<double> pooled_gaps(const Condition& q, std::size_t v) {
+  std::vector<double> g;
+  for (const auto& per_noise : q.gaps) g.insert(g.end(), per_noise[v].begin(), per_noise[v].end());
+  return g;
+}
+
+// One row per condition at the first noise level; the thesis's example gaps (Figs 3.12, 3.13)
+// belong to 7 sensors at 1 % noise.
+void add_gap_rows(ExperimentResult& result, const Config& c, const TmazeSettings& s, const std::vector<Condition>& cond) {
+  const std::vector<double> thesis = c.has("thesis.cue_turn_gap") ? c.numbers("thesis.cue_turn_gap") : std::vector<double>{};
+  for (const auto& q : cond) {
+    const auto m = make_statistic(pooled_gaps(q, 0));
+    ResultRow row;
+    row.experiment = "ch3.tmaze";
+    row.metric = fmt::format("cue-to-turn gap of successful runs, maze {}, {} sensors, {:g} % noise", s.labels[q.maze],
+                             s.sensors[q.model], 100.0 * s.test_noise[0]);
+    row.unit = "steps";
+    if (s.sensors[q.model] == 7 && q.maze < thesis.size()) row.thesis = thesis[q.maze];
+    row.rcnav_mean = m.mean;
+    row.rcnav_std = m.std;
+    row.n = m.n;
+    if (row.differs_notably())
+      row.note = "the thesis's number is one example run; rcnav's T-mazes and signs are re-creations of the missing figures";
+    result.rows.push_back(row);
+  }
+}
+
 std::size_t model_index(const TmazeSettings& s, int sensors) {
   return static_cast<std::size_t>(std::find(s.sensors.begin(), s.sensors.end(), sensors) - s.sensors.begin());
 }
@@ -292,6 +331,27 @@ void add_maze_claim(ExperimentResult& result, const TmazeSettings& s, const std:
                         100.0 * s.test_noise[v], s.labels[1], b, s.labels[0], a);
     }
   result.claims.push_back({"the longer T-maze is harder", pass, ev});
+}
+
+// "the network holds the sign across the cue-to-turn gap" (Figs 3.12, 3.13): per maze, the
+// successful 7-sensor runs at the first noise level bridge on average at least the thesis's gap.
+void add_gap_claim(ExperimentResult& result, const Config& c, const TmazeSettings& s, const std::vector<Condition>& cond) {
+  const std::size_t m7 = model_index(s, 7);
+  if (m7 >= s.sensors.size() || !c.has("thesis.cue_turn_gap")) return;
+  const std::vector<double> thesis = c.numbers("thesis.cue_turn_gap");
+  bool pass = true;
+  std::string ev;
+  for (std::size_t m = 0; m < s.worlds.size() && m < thesis.size(); ++m) {
+    const auto g = make_statistic(pooled_gaps(cond[m * s.sensors.size() + m7], 0));
+    pass = pass && g.n > 0 && g.mean >= thesis[m];
+    ev += fmt::format("{}maze {}: mean {:.1f} steps over {} successful runs (thesis example: {:g})", ev.empty() ? "" : "; ",
+                      s.labels[m], g.mean, g.n, thesis[m]);
+  }
+  result.claims.push_back({"successful runs carry the sign across the thesis's cue-to-turn gap (7 sensors)", pass,
+                           ev + fmt::format("; gap = steps from the last step a colour sensor sees the red sign to the "
+                                            "first turn command of {:g} deg or more toward the goal, {:g} % noise (pass: "
+                                            "mean gap >= the thesis's in every maze)",
+                                            turn_start_deg(), 100.0 * s.test_noise[0])});
 }
 
 // End positions (Figs 3.14, 3.15) and an example run (Fig. 3.12(a)), per maze.
@@ -355,8 +415,10 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
   ExperimentResult result;
   add_success_rows(result, c, s, cond);
   add_driver_rows(result, c, s, cond);
+  add_gap_rows(result, c, s, cond);
   add_sensor_claim(result, s, cond);
   add_maze_claim(result, s, cond);
+  add_gap_claim(result, c, s, cond);
   if (!context.out_dir.empty()) write_tmaze_figures(result, s, mz, cond, context.out_dir);
   result.details["conditions"] = conditions_json(s, cond);
   result.details["runs_per_side"] = s.runs / 2;
