@@ -12,6 +12,7 @@
 #include "ch3/recna_claims.hpp"
 #include "ch3/tmaze_gap.hpp"
 #include "ch4/kidnap_recovery.hpp"
+#include "ch4/location_claims.hpp"
 #include "ch6/faulttol_claim.hpp"
 #include "ch7/sfa_claims.hpp"
 #include "common/claim_checks.hpp"
@@ -89,6 +90,14 @@ TEST_CASE("ch4 kidnap recovery fails when it takes longer than the detector's or
   REQUIRE(ch4::kidnap_recovery_claim({30, 45}, ordinary, 50).passed);
   REQUIRE_FALSE(ch4::kidnap_recovery_claim({30, -1}, ordinary, 50).passed);   // one never recovers
   REQUIRE_FALSE(ch4::kidnap_recovery_claim({30}, {10, 12}, 50).passed);       // too few ordinary runs
+}
+
+TEST_CASE("ch4 moving obstacles claim passes only when the moving world scores lower", "[claims]") {
+  const auto easier = ch4::moving_obstacles_claim("S6mov", 57.1, "S6", 55.4, 2);
+  REQUIRE_FALSE(easier.passed);
+  REQUIRE(states_rule(easier));
+  REQUIRE(ch4::moving_obstacles_claim("S6mov", 76.0, "S6", 86.0, 2).passed);
+  REQUIRE_FALSE(ch4::moving_obstacles_claim("S6mov", NAN, "S6", 86.0, 2).passed);
 }
 
 TEST_CASE("ch7 spatial sparsity: one active cell scores 1 over the cells and a flat unit 1", "[claims]") {

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "ch4/location_claims.hpp"
 #include "common/protocol.hpp"
 #include "common/classification_task.hpp"
 #include "rcnav/experiments/registry.hpp"
@@ -68,6 +69,7 @@ class LocationExperiment final : public CatalogueExperiment {
     res.claims.push_back({"leak rates help location detection (" + env_ + ")", yes.mean > no.mean,
                           fmt::format("test CR {:.1f} % with alpha = {} vs {:.1f} % with alpha = 1 ({} reservoirs)",
                                       yes.mean, leak_spec.leak, no.mean, yes.n)});
+    if (cfg.has("compare.map")) add_static_comparison(res, c, yes, steps, blocks, n, why);
 
     // Fig. 4.12: occupancy grid on the test rows of the last fold, reservoir 0 with leak.
     const auto& f = leak[0].folds.back();
@@ -97,6 +99,35 @@ class LocationExperiment final : public CatalogueExperiment {
   }
 
  private:
+  // The static world ([compare] map) recorded with the same length and scored with the same
+  // reservoirs and protocol: its leak test CR as a row, and the "moving obstacles make it
+  // harder" claim against it.
+  void add_static_comparison(ExperimentResult& res, const RunContext& c, const Statistic& moving,
+                             std::int64_t steps, const BlockProtocol& blocks, int n, const std::string& why) const {
+    Config still_cfg = c.config;
+    const std::string still = c.config.string("compare.map");
+    still_cfg.set("world.map", still);
+    const auto geometry = load_geometry(still_cfg);
+    const auto rec = record_run(still_cfg, geometry, data_seed(c, {kSecondRecording}), steps);
+    const auto labels = location_labels(geometry->spec());
+    const ClassData data = make_class_data(
+        sensor_inputs(rec, still_cfg.boolean("data.turn_input"), robot_from_config(still_cfg).max_turn_deg),
+        class_indices(rec.location(), labels), labels, parse_relabel(still_cfg.string("targets.relabel")));
+    const auto leak_spec = reservoir_from_config(still_cfg);
+    BlockProtocol held_out_only = blocks;  // the claim compares held-out CRs: no cross-validated extras
+    held_out_only.cv_reservoirs = 0;
+    const auto runs = compare_leak(leak_spec, data, held_out_only, n, c.seed, c.progress);
+    std::vector<double> cr;
+    for (const auto& r : runs.leak) cr.push_back(r.test_cr);
+    const Statistic s = make_statistic(cr);
+    auto row = make_row(id(), fmt::format("test CR in the static {} (leak {}, same length and reservoirs)", still,
+                                          leak_spec.leak),
+                        "%", s, c.config, "");
+    note_if_notable(row, why);
+    res.rows.push_back(row);
+    res.claims.push_back(moving_obstacles_claim(env_, moving.mean, still, s.mean, n));
+  }
+
   std::string env_;
 };
 
