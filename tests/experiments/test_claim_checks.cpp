@@ -44,6 +44,25 @@ TEST_CASE("quantile interpolates between order statistics", "[claims]") {
   REQUIRE(std::isnan(quantile({}, 0.5)));
 }
 
+TEST_CASE("errors gather at label changes only when most wrong steps lie near one", "[claims]") {
+  // Labels 0 0 0 0 1 1 1 1 0 0 0 0: changes at steps 4 and 8; window 1 -> near = steps 3-5, 7-9.
+  const std::vector<int> truth{0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0, 0};
+  std::vector<int> at_edges = truth, in_middle = truth;
+  at_edges[3] = 1, at_edges[8] = 1;      // a late end and an early start: both near a change
+  in_middle[0] = 1, in_middle[11] = 1;   // far from any change
+  const auto e = errors_near_changes(truth, at_edges, 1);
+  REQUIRE(e.steps == 12);
+  REQUIRE(e.wrong == 2);
+  REQUIRE(e.wrong_near == 2);
+  REQUIRE(e.all_near == 6);
+  const auto pass = errors_gather_claim("edges", e, "change", "samples");
+  REQUIRE(pass.passed);
+  REQUIRE(states_rule(pass));
+  const auto fail = errors_gather_claim("middle", errors_near_changes(truth, in_middle, 1), "change", "samples");
+  REQUIRE_FALSE(fail.passed);
+  REQUIRE(states_rule(fail));
+}
+
 TEST_CASE("ch3 collision trend fails when only the extremes agree and passes on a falling trend", "[claims]") {
   const std::vector<Index> sizes{100, 200, 400, 600};
   // rcnav's full-protocol pattern: the largest beats the smallest, the middle sizes are worse.

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/claim_checks.hpp"
 #include "common/protocol.hpp"
 #include "common/classification_task.hpp"
 #include "ch4/event_data.hpp"
@@ -15,6 +16,11 @@
 
 namespace rcnav::experiments::ch4 {
 namespace {
+
+// Reservoir-rate samples either side of an event's start or end that count as its boundary
+// (the labels are per original step): 2 samples = 40 steps at d_t = 20, a fifth of a 200-step
+// SINAR event.
+constexpr long kBoundarySamples = 2;
 
 class EventDetection final : public CatalogueExperiment {
  public:
@@ -66,6 +72,10 @@ class EventDetection final : public CatalogueExperiment {
                     "event (0 = none)", truth, pred, spec0.downsample, f.test.begin)
         .save((c.out_dir / file).string());
     res.figures.push_back({file, "Fig. 4.4(" + figure_ + "): actual (grey) vs predicted events (black, red = wrong)"});
+    // The thesis: "most errors fall at the temporal boundaries (start and end) of events".
+    res.claims.push_back(errors_gather_claim(
+        "most event errors fall at the start and end of events (" + env_ + ", reservoir 0, last fold)",
+        errors_near_changes(truth, pred, kBoundarySamples * spec0.downsample), "true event start or end", "steps"));
 
     res.details = {{"steps", ed.steps},
                    {"event_steps", steps_per_class(data)},

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <numeric>
 
+#include <fmt/format.h>
+
+#include "common/classification_task.hpp"
+
 namespace rcnav::experiments {
 
 std::vector<double> average_ranks(const std::vector<double>& v) {
@@ -43,6 +47,33 @@ double quantile(std::vector<double> v, double q) {
   const auto lo = static_cast<std::size_t>(std::floor(pos));
   const std::size_t hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+ErrorsNearChanges errors_near_changes(const std::vector<int>& truth, const std::vector<int>& pred, long window) {
+  ErrorsNearChanges e;
+  e.window = window;
+  const auto to_change = steps_to_label_change(truth);
+  for (std::size_t t = 0; t < truth.size() && t < pred.size(); ++t) {
+    const bool near = to_change[t] <= window;
+    ++e.steps;
+    e.all_near += near ? 1 : 0;
+    if (pred[t] != truth[t]) ++e.wrong, e.wrong_near += near ? 1 : 0;
+  }
+  return e;
+}
+
+Claim errors_gather_claim(const std::string& text, const ErrorsNearChanges& e, const std::string& what,
+                          const std::string& unit) {
+  const double share = e.wrong > 0 ? 100.0 * static_cast<double>(e.wrong_near) / static_cast<double>(e.wrong) : 0.0;
+  const double base = e.steps > 0 ? 100.0 * static_cast<double>(e.all_near) / static_cast<double>(e.steps) : 0.0;
+  const bool pass = e.wrong == 0 || (2 * e.wrong_near > e.wrong && share > base);
+  const std::string rule = fmt::format("pass: more than half of the wrong {} within {} of a {}, and a larger share "
+                                       "than of all {}",
+                                       unit, e.window, what, unit);
+  if (e.wrong == 0) return {text, pass, fmt::format("no wrong test {} ({})", unit, rule)};
+  return {text, pass,
+          fmt::format("{:.1f} % of the {} wrong test {} lie within {} {} of a {}, where {:.1f} % of all {} {} lie ({})",
+                      share, e.wrong, unit, e.window, unit, what, base, e.steps, unit, rule)};
 }
 
 }  // namespace rcnav::experiments
