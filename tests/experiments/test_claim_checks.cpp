@@ -112,11 +112,11 @@ TEST_CASE("ch4 kidnap recovery fails when it takes longer than the detector's or
 }
 
 TEST_CASE("ch4 moving obstacles claim passes only when the moving world scores lower", "[claims]") {
-  const auto easier = ch4::moving_obstacles_claim("S6mov", 57.1, "S6", 55.4, 2);
+  const auto easier = ch4::moving_obstacles_claim("S6mov", 57.1, "S6", 55.4, "held-out block");
   REQUIRE_FALSE(easier.passed);
   REQUIRE(states_rule(easier));
-  REQUIRE(ch4::moving_obstacles_claim("S6mov", 76.0, "S6", 86.0, 2).passed);
-  REQUIRE_FALSE(ch4::moving_obstacles_claim("S6mov", NAN, "S6", 86.0, 2).passed);
+  REQUIRE(ch4::moving_obstacles_claim("S6mov", 76.0, "S6", 86.0, "held-out block").passed);
+  REQUIRE_FALSE(ch4::moving_obstacles_claim("S6mov", NAN, "S6", 86.0, "held-out block").passed);
 }
 
 TEST_CASE("ch7 spatial sparsity: one active cell scores 1 over the cells and a flat unit 1", "[claims]") {

@@ -69,7 +69,7 @@ class LocationExperiment final : public CatalogueExperiment {
     res.claims.push_back({"leak rates help location detection (" + env_ + ")", yes.mean > no.mean,
                           fmt::format("test CR {:.1f} % with alpha = {} vs {:.1f} % with alpha = 1 ({} reservoirs)",
                                       yes.mean, leak_spec.leak, no.mean, yes.n)});
-    if (cfg.has("compare.map")) add_static_comparison(res, c, yes, steps, blocks, n, why);
+    if (cfg.has("compare.map")) add_static_comparison(res, c, yes, make_statistic(cv), steps, blocks, n, why);
 
     // Fig. 4.12: occupancy grid on the test rows of the last fold, reservoir 0 with leak.
     const auto& f = leak[0].folds.back();
@@ -99,33 +99,45 @@ class LocationExperiment final : public CatalogueExperiment {
   }
 
  private:
-  // The static world ([compare] map) recorded with the same length and scored with the same
-  // reservoirs and protocol: its leak test CR as a row, and the "moving obstacles make it
-  // harder" claim against it.
+  // The static world ([compare] map) recorded like this one (same seed and length) and scored
+  // with the same reservoirs and protocol: its leak test CRs as rows, and the "moving obstacles
+  // make it harder" claim against it. Which stretch of a recording is held out moves the CR far
+  // more than the world does (docs/ch4.md), so the claim compares the CRs over all blocks where
+  // the protocol cross-validates (protocol.cv_reservoirs > 0), else the held-out ones.
   void add_static_comparison(ExperimentResult& res, const RunContext& c, const Statistic& moving,
-                             std::int64_t steps, const BlockProtocol& blocks, int n, const std::string& why) const {
+                             const Statistic& moving_cv, std::int64_t steps, const BlockProtocol& blocks, int n,
+                             const std::string& why) const {
     Config still_cfg = c.config;
     const std::string still = c.config.string("compare.map");
     still_cfg.set("world.map", still);
     const auto geometry = load_geometry(still_cfg);
-    const auto rec = record_run(still_cfg, geometry, data_seed(c, {kSecondRecording}), steps);
+    const auto rec = record_run(still_cfg, geometry, data_seed(c, {kRecording}), steps);
     const auto labels = location_labels(geometry->spec());
     const ClassData data = make_class_data(
         sensor_inputs(rec, still_cfg.boolean("data.turn_input"), robot_from_config(still_cfg).max_turn_deg),
         class_indices(rec.location(), labels), labels, parse_relabel(still_cfg.string("targets.relabel")));
     const auto leak_spec = reservoir_from_config(still_cfg);
-    BlockProtocol held_out_only = blocks;  // the claim compares held-out CRs: no cross-validated extras
-    held_out_only.cv_reservoirs = 0;
-    const auto runs = compare_leak(leak_spec, data, held_out_only, n, c.seed, c.progress);
+    const auto runs = compare_leak(leak_spec, data, blocks, n, c.seed, c.progress);
     std::vector<double> cr;
     for (const auto& r : runs.leak) cr.push_back(r.test_cr);
-    const Statistic s = make_statistic(cr);
+    const Statistic held = make_statistic(cr), all_blocks = make_statistic(runs.cv);
     auto row = make_row(id(), fmt::format("test CR in the static {} (leak {}, same length and reservoirs)", still,
                                           leak_spec.leak),
-                        "%", s, c.config, "");
+                        "%", held, c.config, "");
     note_if_notable(row, why);
     res.rows.push_back(row);
-    res.claims.push_back(moving_obstacles_claim(env_, moving.mean, still, s.mean, n));
+    if (all_blocks.n > 0) {
+      res.rows.push_back(make_row(id(), fmt::format("test CR in the static {} over all {} blocks (cross-validated, "
+                                                    "leak {}, first {} reservoirs)",
+                                                    still, blocks.folds, leak_spec.leak, all_blocks.n),
+                                  "%", all_blocks, c.config, ""));
+      res.claims.push_back(moving_obstacles_claim(
+          env_, moving_cv.mean, still, all_blocks.mean,
+          fmt::format("cross-validated over all {} blocks, first {} reservoirs", blocks.folds, all_blocks.n)));
+    } else {
+      res.claims.push_back(moving_obstacles_claim(env_, moving.mean, still, held.mean,
+                                                  fmt::format("held-out block, {} reservoirs", moving.n)));
+    }
   }
 
   std::string env_;

@@ -8,8 +8,9 @@ namespace rcnav::experiments::ch4 {
 
 // "moving obstacles make location detection harder" (Sec. 4.4.5.2: S6mov 81.1 % vs S6): the
 // mean test CR with leak in the world with moving obstacles against the static world recorded
-// with the same length, protocol and reservoirs. Passes when the moving world's CR is lower.
+// with the same seed and length and scored with the same reservoirs and protocol (`basis` says
+// which CRs, for the evidence). Passes when the moving world's CR is lower.
 Claim moving_obstacles_claim(const std::string& moving, double moving_cr, const std::string& still, double still_cr,
-                             int reservoirs);
+                             const std::string& basis);
 
 }  // namespace rcnav::experiments::ch4
