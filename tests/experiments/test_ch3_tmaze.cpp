@@ -53,10 +53,11 @@ TEST_CASE("ch3.tmaze runs end to end on a tiny configuration", "[ch3][tmaze]") {
   REQUIRE(with_thesis == 16);
   REQUIRE(gap_rows == 4);
   // Success percentages are multiples of 100 / (runs / 2) for each reservoir.
-  REQUIRE(r.claims.size() == 3);
+  REQUIRE(r.claims.size() == 4);
   REQUIRE(r.claims[0].text == "7 sensors beat 3 in the T-maze");
   REQUIRE(r.claims[1].text == "the longer T-maze is harder");
   REQUIRE(r.claims[2].text.find("cue-to-turn gap") != std::string::npos);
+  REQUIRE(r.claims[3].text == "more sensor noise hurts maze B-7 most");
   REQUIRE(r.figures.size() == 4);
   for (const auto& f : r.figures) REQUIRE(fs::exists(dir / f.file));
   REQUIRE(r.details["conditions"].size() == 4);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ch3/recna_claims.hpp"
+#include "ch3/tmaze_claims.hpp"
 #include "ch3/tmaze_gap.hpp"
 #include "ch4/kidnap_recovery.hpp"
 #include "ch4/location_claims.hpp"
@@ -74,6 +75,19 @@ TEST_CASE("ch3 collision trend fails when only the extremes agree and passes on 
   REQUIRE(states_rule(falling));
   REQUIRE_FALSE(ch3::collision_trend_claim({100}, {{5, 3}}).passed);         // one size: no trend
   REQUIRE_FALSE(ch3::collision_trend_claim(sizes, {{0}, {0}, {0}, {0}}).passed);  // no variation
+}
+
+TEST_CASE("ch3 noise claim passes only when the target cell drops most", "[claims]") {
+  // The thesis's Tables 3.5 / 3.6 (mean of left and right): A-3 rises, B-7 drops 12.5 points.
+  const std::vector<ch3::NoiseCell> thesis{{"A-3", 60, 68.5}, {"A-7", 94, 90}, {"B-3", 35, 27}, {"B-7", 81.5, 69}};
+  const auto pass = ch3::noise_hurts_most_claim(thesis, 3, 1, 5);
+  REQUIRE(pass.passed);
+  REQUIRE(states_rule(pass));
+  // rcnav-like: B-3 drops more than B-7.
+  const std::vector<ch3::NoiseCell> other{{"A-3", 82, 78.7}, {"A-7", 90, 87.7}, {"B-3", 67.3, 61.7}, {"B-7", 84.7, 82.3}};
+  REQUIRE_FALSE(ch3::noise_hurts_most_claim(other, 3, 1, 5).passed);
+  // No drop at all fails even when it is the "largest".
+  REQUIRE_FALSE(ch3::noise_hurts_most_claim({{"A-7", 90, 95}, {"B-7", 80, 80}}, 1, 1, 5).passed);
 }
 
 TEST_CASE("ch6 fault tolerance needs a working estimator at k = 0 before comparing curves", "[claims]") {

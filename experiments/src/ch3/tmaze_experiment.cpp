@@ -10,6 +10,7 @@
 #include "network_controllers.hpp"
 #include "plots.hpp"
 #include "recording_data.hpp"
+#include "tmaze_claims.hpp"
 #include "tmaze_gap.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/readout.hpp"
@@ -354,6 +355,22 @@ void add_gap_claim(ExperimentResult& result, const Config& c, const TmazeSetting
                                             turn_start_deg(), 100.0 * s.test_noise[0])});
 }
 
+// "more noise hurts maze B with 7 sensors most" (Sec. 3.3.3), over every maze x model cell.
+void add_noise_claim(ExperimentResult& result, const TmazeSettings& s, const std::vector<Condition>& cond) {
+  const std::size_t m7 = model_index(s, 7);
+  if (s.test_noise.size() < 2 || s.worlds.size() < 2 || m7 >= s.sensors.size()) return;
+  std::vector<NoiseCell> cells;
+  std::size_t target = 0;
+  for (std::size_t m = 0; m < s.worlds.size(); ++m)
+    for (std::size_t k = 0; k < s.sensors.size(); ++k) {
+      if (m == 1 && k == m7) target = cells.size();
+      cells.push_back({fmt::format("{}-{}", s.labels[m], s.sensors[k]), cell_success(s, cond, 0, m, k),
+                       cell_success(s, cond, s.test_noise.size() - 1, m, k)});
+    }
+  result.claims.push_back(
+      noise_hurts_most_claim(cells, target, 100.0 * s.test_noise.front(), 100.0 * s.test_noise.back()));
+}
+
 // End positions (Figs 3.14, 3.15) and an example run (Fig. 3.12(a)), per maze.
 void write_tmaze_figures(ExperimentResult& result, const TmazeSettings& s, const Mazes& mz,
                          const std::vector<Condition>& cond, const std::filesystem::path& out_dir) {
@@ -419,6 +436,7 @@ ExperimentResult TmazeExperiment::run(const RunContext& context) const {
   add_sensor_claim(result, s, cond);
   add_maze_claim(result, s, cond);
   add_gap_claim(result, c, s, cond);
+  add_noise_claim(result, s, cond);
   if (!context.out_dir.empty()) write_tmaze_figures(result, s, mz, cond, context.out_dir);
   result.details["conditions"] = conditions_json(s, cond);
   result.details["runs_per_side"] = s.runs / 2;
