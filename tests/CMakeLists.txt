@@ -62,3 +62,10 @@ if(TARGET rcnav_experiments)
   rcnav_add_tests(experiments rcnav::experiments)
 endif()
 add_subdirectory(consumer)
+
+# The C++ example of the docs (docs/engine.md, "Example"): built against the engine and run;
+# it exits 0 only when it reaches the NRMSE it documents.
+add_executable(example_mackey_glass ${PROJECT_SOURCE_DIR}/docs/examples/mackey_glass.cpp)
+target_link_libraries(example_mackey_glass PRIVATE rcnav::engine rcnav_flags)
+add_test(NAME examples/mackey_glass COMMAND example_mackey_glass)
+set_tests_properties(examples/mackey_glass PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "NRMSE 0\\.0[0-3]")

@@ -3,7 +3,6 @@
 // prediction on the first part and prints the test NMSE (2.25) on the rest.
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -12,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "common.hpp"
+#include "rcnav/engine/datasets.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/engine/reservoir_spec.hpp"
@@ -31,24 +31,11 @@ struct DemoArgs {
 
 constexpr double kGoodFit = 0.05;  // the demo fails (exit 3) above this test NMSE
 
-// Mackey-Glass delay equation dx/dt = 0.2 x(t - 17) / (1 + x(t - 17)^10) - 0.1 x(t), Euler
-// steps of 0.1 from a constant history 1.2, sampled once per time unit after a transient.
+// Mackey-Glass (tau = 17, engine/datasets.hpp) sampled once per time unit after a transient
+// of 500 samples.
 VectorXd mackey_glass(Index samples) {
-  constexpr double dt = 0.1;
-  constexpr int per_sample = 10, delay_steps = 170, transient = 500;
-  std::deque<double> history(delay_steps, 1.2);
-  double x = 1.2;
-  VectorXd out(samples);
-  for (Index s = -transient; s < samples; ++s) {
-    for (int k = 0; k < per_sample; ++k) {
-      const double delayed = history.front();
-      history.pop_front();
-      history.push_back(x);
-      x += dt * (0.2 * delayed / (1.0 + std::pow(delayed, 10)) - 0.1 * x);
-    }
-    if (s >= 0) out(s) = x;
-  }
-  return out;
+  constexpr Index transient = 500;
+  return engine::mackey_glass(samples + transient + 1).tail(samples);
 }
 
 // Three incommensurate sines.

@@ -47,6 +47,7 @@ Command add_predict(CLI::App& root);
 Command add_resample(CLI::App& root);
 Command add_info(CLI::App& root);
 Command add_demo(CLI::App& root);
+Command add_dataset(CLI::App& root);
 
 // --- loading arguments ---------------------------------------------------------------
 

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   app.fallthrough();  // --threads may also follow the subcommand name
 
   const std::vector<Command> commands = {add_harvest(app), add_train(app),   add_sfa(app), add_ica(app), add_predict(app),
-                                         add_resample(app), add_info(app), add_demo(app),
+                                         add_resample(app), add_info(app), add_demo(app), add_dataset(app),
                                          add_list(app),     add_run(app),  add_sweep(app),
                                          add_merge(app),    add_reproduce(app)};
   const std::string prefix = message_prefix(argc, argv, commands);
