@@ -1,7 +1,9 @@
 # rcnav's Python module (docs/python.md): the pybind11 extension rcnav._core over the kernels
 # and engine, and the pure-Python package rcnav around it. The build lays out an importable
 # package in ${CMAKE_CURRENT_BINARY_DIR} (build/release/python): PYTHONPATH=build/release/python.
-pybind11_add_module(rcnav_python MODULE src/module.cpp)
+# NO_EXTRAS: no link-time optimisation, a serial pass at link time that buys nothing here: the
+# module is a thin layer over the static engine, whose objects are not LTO-compiled.
+pybind11_add_module(rcnav_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(rcnav_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rcnav)

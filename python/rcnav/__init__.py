@@ -29,12 +29,13 @@ if not any(v in _os.environ for v in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")) and 
 import numpy as _np
 
 from . import _core
+from ._core import datasets
 from ._core import (FastIcaModel, Model, NumericalError, SfaModel, Spec, TrainReport, fastica, ridge, sfa,
                     set_thread_count, thread_count)
 
 __version__ = _core.__version__
 __all__ = ["ESN", "Model", "Spec", "TrainReport", "NumericalError", "harvest", "predict", "ridge", "sfa",
-           "fastica", "SfaModel", "FastIcaModel", "spec", "set_thread_count", "thread_count", "__version__"]
+           "fastica", "SfaModel", "FastIcaModel", "spec", "set_thread_count", "thread_count", "datasets", "__version__"]
 
 
 # --- helpers ---

@@ -21,6 +21,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "rcnav/engine/datasets.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/engine/grc.hpp"
 #include "rcnav/engine/model_io.hpp"
@@ -299,4 +300,31 @@ PYBIND11_MODULE(_core, m) {
       py::arg("tolerance") = rcnav::kernels::FastIcaOptions{}.tolerance,
       py::arg("max_iterations") = rcnav::kernels::FastIcaOptions{}.max_iterations, py::arg("seed") = 0,
       py::arg("relative_cutoff") = rcnav::kernels::FastIcaOptions{}.relative_cutoff);
+
+  // --- benchmark series (engine/datasets.hpp): rcnav.datasets ---
+  py::module_ ds = m.def_submodule("datasets", "benchmark series of the engine (docs/engine.md)");
+  ds.def(
+      "mackey_glass",
+      [](Index samples, double tau, double beta, double gamma, double exponent, double dt, int subsample,
+         double x0) {
+        rcnav::engine::MackeyGlassOptions o;
+        o.tau = tau, o.beta = beta, o.gamma = gamma, o.exponent = exponent, o.dt = dt;
+        o.subsample = subsample, o.x0 = x0;
+        return rcnav::engine::mackey_glass(samples, o);
+      },
+      "Mackey-Glass by forward Euler from a constant history, one sample every `subsample` steps",
+      py::arg("samples"), py::arg("tau") = 17.0, py::arg("beta") = 0.2, py::arg("gamma") = 0.1,
+      py::arg("exponent") = 10.0, py::arg("dt") = 0.1, py::arg("subsample") = 10, py::arg("x0") = 1.2);
+  ds.def(
+      "narma",
+      [](Index samples, int order, std::uint64_t seed) {
+        rcnav::engine::NarmaOptions o;
+        o.order = order, o.seed = seed;
+        const auto s = rcnav::engine::narma(samples, o);
+        return py::make_tuple(s.u, s.y);
+      },
+      "NARMA of the given order: returns (u, y)", py::arg("samples"), py::arg("order") = 10,
+      py::arg("seed") = 1);
+  ds.def("memory_capacity_input", &rcnav::engine::memory_capacity_input,
+         "u ~ U[-0.8, 0.8] (Jaeger 2002)", py::arg("samples"), py::arg("seed") = 1);
 }
