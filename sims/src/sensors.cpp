@@ -10,10 +10,11 @@
 namespace rcnav::sims {
 
 void SensorNoise::validate() const {
-  if (!(distance_std >= 0.0 && std::isfinite(distance_std)))
-    throw InvalidArgument(fmt::format("sensor noise distance_std must be >= 0, got {}", distance_std));
-  if (!(colour_std >= 0.0 && std::isfinite(colour_std)))
-    throw InvalidArgument(fmt::format("sensor noise colour_std must be >= 0, got {}", colour_std));
+  // Readings are normalised to [0, 1]: a larger std would drown every reading.
+  if (!(distance_std >= 0.0 && distance_std <= 1.0))
+    throw InvalidArgument(fmt::format("sensor noise distance_std must be in [0, 1], got {}", distance_std));
+  if (!(colour_std >= 0.0 && colour_std <= 1.0))
+    throw InvalidArgument(fmt::format("sensor noise colour_std must be in [0, 1], got {}", colour_std));
 }
 
 RaySensorArray::RaySensorArray(std::vector<RaySensor> sensors, double range) : sensors_(std::move(sensors)), range_(range) {

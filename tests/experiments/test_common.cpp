@@ -9,6 +9,7 @@
 #include "common/classification_task.hpp"
 #include "common/esn_controller.hpp"
 #include "common/protocol.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/engine/classification.hpp"
 #include "rcnav/engine/esn.hpp"
 #include "rcnav/experiments/configs.hpp"
@@ -184,6 +185,34 @@ TEST_CASE("the percent view of a cross-validation, and the held-out split is its
   CHECK(held_out.folds[0].test.end == T);
   // Fold rows at the original rate: the last fold ends at the series end, folds tile.
   for (std::size_t k = 1; k < all.folds.size(); ++k) CHECK(all.folds[k].test.begin == all.folds[k - 1].test.end);
+}
+
+TEST_CASE("one reader of the robot table: keys over the base, ranges from validate", "[common]") {
+  using rcnav::experiments::Config;
+  const auto base = rcnav::sims::sinar::sinar1();
+  // Only what the table names changes; colour noise follows the distance noise unless given.
+  auto o = rcnav::experiments::robot_options_from_config(
+      Config::parse("[robot]\nsensors = 9\ndistance_noise = 0.05\n", "t.toml"), base);
+  CHECK(o.sensors == 9);
+  CHECK(o.noise.distance_std == 0.05);
+  CHECK(o.noise.colour_std == 0.05);
+  CHECK(o.radius == base.radius);
+  CHECK(o.constant_speed == base.constant_speed);
+  o = rcnav::experiments::robot_options_from_config(
+      Config::parse("[robot]\ndistance_noise = 0.05\ncolour_noise = 0.01\nturn_noise_deg = 3.0\n", "t.toml"), base);
+  CHECK(o.noise.colour_std == 0.01);
+  CHECK(o.turn_noise_deg == 3.0);
+  CHECK(o.sensors == base.sensors);
+  // One rule for every chapter: a std above the normalised readings' range is refused, naming
+  // the config, the key and the value.
+  CHECK_THROWS_WITH(rcnav::experiments::robot_options_from_config(
+                        Config::parse("[robot]\ndistance_noise = 2.0\n", "t.toml"), base),
+                    Catch::Contains("t.toml: parameter 'robot.distance_noise' = 2") && Catch::Contains("distance_std"));
+  CHECK_THROWS_WITH(rcnav::experiments::robot_options_from_config(
+                        Config::parse("[robot]\nsensors = 400\n", "t.toml"), base),
+                    Catch::Contains("'robot.sensors' = 400"));
+  // Chapters 4-7 see distance sensors only.
+  CHECK_FALSE(rcnav::experiments::robot_from_config(Config::parse("[robot]\nsensors = 17\n", "t.toml")).colour_sensors);
 }
 
 }  // namespace rcnav_test_experiments_common

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/protocol.hpp"
+#include "common/sinar_recording.hpp"
 #include "rcnav/kernels/error.hpp"
 
 namespace rcnav::experiments::ch3 {
@@ -14,11 +15,7 @@ RecnaSettings RecnaSettings::from(const Config& c) {
   s.train_world = c.string("world.train");
   s.gen_world = c.string("world.generalisation");
 
-  s.robot = sims::sinar::sinar1();
-  s.robot.sensors = static_cast<int>(c.integer_in("robot.sensors", 1, 360));
-  s.robot.noise.distance_std = c.number_in("robot.distance_noise", 0.0, 1.0);
-  s.robot.noise.colour_std = c.number_in("robot.colour_noise", 0.0, 1.0);
-  s.robot.validate();
+  s.robot = robot_options_from_config(c, sims::sinar::sinar1());
 
   s.steps_per_behaviour = c.integer_in("data.steps_per_behaviour", 200, 100000000);
 

@@ -21,11 +21,8 @@ sims::Recording record_sinar(const Config& config, const std::shared_ptr<const s
                              std::uint64_t seed, std::int64_t steps, bool colour) {
   if (!colour) return record_run(config, geometry, seed, steps);
   if (steps < 1) throw InvalidArgument(fmt::format("data.steps: {} must be >= 1", steps));
-  auto robot_options = robot_from_config(config);
+  auto robot_options = robot_from_config(config);  // colour noise: robot.colour_noise if given
   robot_options.colour_sensors = true;
-  if (config.has("robot.colour_noise"))
-    robot_options.noise.colour_std = config.number_in("robot.colour_noise", 0.0, 10.0);
-  robot_options.validate();
   return record_run_with(robot_options, config, geometry, seed, steps);
 }
 

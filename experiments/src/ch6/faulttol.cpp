@@ -58,7 +58,7 @@ class FaultTolerance final : public CatalogueExperiment {
     const int dt = spec0.downsample;
     const auto geometry = load_geometry(cfg);
     const auto& map = geometry->spec();
-    const int n_s = static_cast<int>(cfg.integer_in("robot.sensors", 1, 360));
+    const int n_s = robot_from_config(cfg).sensors;
     std::vector<int> ks;
     for (auto k : cfg.integers("faults.broken_counts")) {
       if (k < 0 || k > n_s) throw InvalidArgument(fmt::format("faults.broken_counts: {} is outside [0, {}]", k, n_s));

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "rcnav/engine/classification.hpp"
 #include "rcnav/kernels/error.hpp"
 #include "rcnav/kernels/random.hpp"
@@ -20,16 +22,34 @@ std::shared_ptr<const sims::WorldGeometry> load_geometry(const Config& config) {
   return std::make_shared<const sims::WorldGeometry>(std::move(spec));
 }
 
-sims::sinar::RobotOptions robot_from_config(const Config& config) {
-  auto o = sims::sinar::sinar_ch4();
-  o.sensors = static_cast<int>(config.integer_in("robot.sensors", 1, 360));
-  o.noise.distance_std = config.number_in("robot.distance_noise", 0.0, 10.0);
+sims::sinar::RobotOptions robot_options_from_config(const Config& config, sims::sinar::RobotOptions o) {
+  o.validate();  // the base
+  // Each key is applied and validated in turn, so that a refused value is named by its key
+  // (the ranges stay in RobotOptions::validate()).
+  const auto apply = [&](const char* key, auto set) {
+    if (!config.has(key)) return;
+    const double value = config.number(key);
+    set(value);
+    try {
+      o.validate();
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(fmt::format("{}: parameter '{}' = {}: {}", config.origin(), key, value, e.what()));
+    }
+  };
+  apply("robot.sensors", [&](double) { o.sensors = static_cast<int>(config.integer_in("robot.sensors", 0, 1 << 20)); });
+  apply("robot.distance_noise", [&](double v) { o.noise.distance_std = v; });
   o.noise.colour_std = o.noise.distance_std;
+  apply("robot.colour_noise", [&](double v) { o.noise.colour_std = v; });
+  apply("robot.radius", [&](double v) { o.radius = v; });
+  apply("robot.speed", [&](double v) { o.constant_speed = v; });
+  apply("robot.turn_noise_deg", [&](double v) { o.turn_noise_deg = v; });
+  apply("robot.speed_noise", [&](double v) { o.speed_noise = v; });
+  return o;
+}
+
+sims::sinar::RobotOptions robot_from_config(const Config& config) {
+  auto o = robot_options_from_config(config, sims::sinar::sinar_ch4());
   o.colour_sensors = false;  // chapter 4 networks see distance sensors only
-  o.radius = config.number_in("robot.radius", 1e-3, 1e6);
-  o.constant_speed = config.number_in("robot.speed", 1e-6, 1e6);
-  o.turn_noise_deg = config.number_in("robot.turn_noise_deg", 0.0, 180.0);
-  o.validate();
   return o;
 }
 

@@ -32,6 +32,13 @@ namespace rcnav::experiments {
 // Loads "world.map" (a world name or a path ending in .toml) once per call.
 std::shared_ptr<const sims::WorldGeometry> load_geometry(const Config& config);
 
+// The [robot] table over `base` (a SINAR variant: sinar1() for chapter 3, sinar_ch4() for
+// chapters 4-7), the one reader of RobotOptions: robot.sensors, robot.distance_noise,
+// robot.colour_noise (default: the distance noise), robot.radius, robot.speed,
+// robot.turn_noise_deg and robot.speed_noise, each where the config has it. The ranges are
+// RobotOptions::validate()'s alone; its error comes back naming the config, the key and the value.
+sims::sinar::RobotOptions robot_options_from_config(const Config& config, sims::sinar::RobotOptions base);
+// Chapters 4-7: sinar_ch4() under the [robot] table, distance sensors only.
 sims::sinar::RobotOptions robot_from_config(const Config& config);
 sims::sinar::ExplorerOptions explorer_from_config(const Config& config);
 std::string controller_kind(const Config& config);  // validated "explorer" or "navigator"

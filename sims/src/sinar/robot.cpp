@@ -13,14 +13,14 @@ void RobotOptions::validate() const {
   const auto require = [](bool ok, const char* field, double value, const char* rule) {
     if (!ok) throw InvalidArgument(fmt::format("SINAR robot option {} must be {}, got {}", field, rule, value));
   };
-  require(sensors >= 1, "sensors", sensors, ">= 1");
+  require(sensors >= 1 && sensors <= 360, "sensors", sensors, "in [1, 360] (one ray per degree at most)");
   require(range > 0 && std::isfinite(range), "range", range, "> 0");
   require(radius > 0 && std::isfinite(radius), "radius", radius, "> 0");
   noise.validate();
   require(max_turn_deg >= 0 && max_turn_deg <= 180, "max_turn_deg", max_turn_deg, "in [0, 180]");
   require(constant_speed >= 0 && std::isfinite(constant_speed), "constant_speed", constant_speed, ">= 0");
   require(max_speed >= 0 && std::isfinite(max_speed), "max_speed", max_speed, ">= 0");
-  require(turn_noise_deg >= 0 && std::isfinite(turn_noise_deg), "turn_noise_deg", turn_noise_deg, ">= 0");
+  require(turn_noise_deg >= 0 && turn_noise_deg <= 180, "turn_noise_deg", turn_noise_deg, "in [0, 180]");
   require(speed_noise >= 0 && std::isfinite(speed_noise), "speed_noise", speed_noise, ">= 0");
   require(step_back >= 0 && std::isfinite(step_back), "step_back", step_back, ">= 0");
   require(collision_turn_deg >= 0 && collision_turn_deg <= 180, "collision_turn_deg", collision_turn_deg, "in [0, 180]");
