@@ -32,13 +32,17 @@ void predict(const PredictArgs& a) {
   if (wa.shape.size() != 1 && wa.shape.size() != 2)
     throw ArgumentError("--readout", a.readout, "expected (features, outputs), got shape " + shape_of(wa));
   const MatrixXd Wout = npy::to_matrix(wa, a.readout);
+  // Nothing to predict is a mistake, not an empty result (a 0 x 0 file exited 0 before).
+  if (xs.length() == 0) throw ArgumentError("--states", a.states, "has no rows (time steps)");
   const Index f = xs.width();
+  if (f == 0) throw ArgumentError("--states", a.states, "has no columns (features)");
   // One more row than X has columns: the last row is the bias of 'train --add-bias'.
   const bool bias = Wout.rows() == f + 1;
   if (Wout.rows() != f && !bias)
     throw ArgumentError("--readout", a.readout,
                         fmt::format("shape {} needs {} rows (the columns of --states), or {} with a bias row",
                                     shape_of(wa), f, f + 1));
+  if (Wout.cols() == 0) throw ArgumentError("--readout", a.readout, "has no columns (outputs)");
   std::vector<MatrixXd> outputs;
   outputs.reserve(xs.items.size());
   for (const MatrixXd& X : xs.items) {
