@@ -1,6 +1,7 @@
 #include "ch7/rc_sfa.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -23,23 +24,48 @@ double median(VectorXd v) {
 
 }  // namespace
 
+std::vector<MatrixXd> rc_sfa_features(const RcSfaSettings& s, std::span<const MatrixXd> inputs, std::uint64_t seed) {
+  engine::ReservoirSpec spec = s.reservoir;
+  spec.seed = seed;
+  std::vector<MatrixXd> u, ux;
+  for (const auto& in : inputs) u.push_back(engine::downsample(spec, in));
+  if (u.empty()) return ux;
+  // Reservoir-rate inputs and states; SFA sees [u; x] (7.6), standardised inside fit_sfa.
+  const Index ni = u.front().cols();
+  const auto esn = engine::Esn::generate(spec, ni, 0);
+  for (const auto& v : u) {
+    if (v.cols() != ni) throw InvalidArgument("rc_sfa_features: every input sequence needs the same columns");
+    ux.emplace_back(v.rows(), ni + spec.size);
+    ux.back().leftCols(ni) = v;
+  }
+  engine::HarvestOptions h;
+  h.inputs_downsampled = true;
+  // The states are written straight into [u; x]: no second copy of them is held.
+  engine::harvest_blocks(esn, u, {}, h, 4096, [&](Index seq, Index first, const Eigen::Ref<const MatrixXd>& block) {
+    ux[static_cast<std::size_t>(seq)].block(first, ni, block.rows(), block.cols()) = block;
+  });
+  return ux;
+}
+
+MatrixXd rc_sfa_features(const RcSfaSettings& s, const MatrixXd& inputs, std::uint64_t seed) {
+  const std::vector<MatrixXd> one{inputs};
+  return std::move(rc_sfa_features(s, one, seed).front());
+}
+
 RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const MatrixXd& positions,
                         std::uint64_t seed, TestFold fold) {
   if (inputs.rows() != positions.rows() || positions.cols() != 2)
     throw InvalidArgument("run_rc_sfa: inputs and positions need the same rows and positions 2 columns");
-  engine::ReservoirSpec spec = s.reservoir;
-  spec.seed = seed;
-  const Index T = inputs.rows();
-  const Index dt = spec.downsample;
+  return run_rc_sfa_on(s, rc_sfa_features(s, inputs, seed), positions, seed, fold);
+}
 
-  // Reservoir-rate inputs and states; SFA sees [u; x] (7.6), standardised inside fit_sfa.
-  const MatrixXd u = engine::downsample(spec, inputs);
-  const auto esn = engine::Esn::generate(spec, u.cols(), 0);
-  engine::HarvestOptions h;
-  h.inputs_downsampled = true;
-  const MatrixXd x = engine::harvest(esn, u, MatrixXd(), h);
-  MatrixXd ux(u.rows(), u.cols() + x.cols());
-  ux << u, x;
+RcSfaOutcome run_rc_sfa_on(const RcSfaSettings& s, const MatrixXd& ux, const MatrixXd& positions,
+                           std::uint64_t seed, TestFold fold, std::optional<RcSfaModels>* models) {
+  engine::ReservoirSpec spec = s.reservoir;
+  const Index T = positions.rows();
+  const Index dt = spec.downsample;
+  if (positions.cols() != 2 || ux.rows() != (T + dt - 1) / dt)
+    throw InvalidArgument("run_rc_sfa: features need ceil(T / d_t) rows and positions 2 columns");
 
   const Index ns = ux.rows();
   const Index warm = spec.warmup;
@@ -66,17 +92,27 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
     return out;
   };
 
+  using Clock = std::chrono::steady_clock;
+  auto lap = [t = Clock::now()]() mutable {
+    const auto now = Clock::now();
+    const double sec = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return sec;
+  };
+  double sfa_s = 0.0, ica_s = 0.0;
   kernels::SfaAccumulator acc(ux.cols());
   acc.add(ux.middleRows(warm, a_end - warm));
   acc.start_segment();
   acc.add(ux.middleRows(b_begin, ns - b_begin));
   const kernels::SfaModel sfa = acc.fit(s.sfa);
   const MatrixXd y_sfa = sfa.transform(ux);
+  sfa_s = lap();
   kernels::FastIcaOptions ica_options = s.ica;
   ica_options.seed = derive_seed(seed, {7});
   // (FastICA depends on the values only, so the stacked copy gives what a view would.)
   const kernels::FastIcaModel ica = kernels::fit_fastica(training_rows(y_sfa, warm, a_end, b_begin, ns), ica_options);
   const MatrixXd y_ica = ica.transform(y_sfa);
+  ica_s = lap();
 
   // Step 5 of Sec. 9.2: outputs brought back to the original rate (each row the nearest
   // reservoir-rate sample, engine::upsample); the decoder is built from the original-rate
@@ -129,6 +165,10 @@ RcSfaOutcome run_rc_sfa(const RcSfaSettings& s, const MatrixXd& inputs, const Ma
   o.sfa_dropped = sfa.dropped_dimensions();
   o.ica_iterations = ica.iterations();
   o.ica_converged = ica.converged();
+  o.seconds_sfa = sfa_s;
+  o.seconds_ica = ica_s;
+  o.seconds_decode = lap();
+  if (models != nullptr) models->emplace(RcSfaModels{sfa, ica, ica_dec});
   return o;
 }
 

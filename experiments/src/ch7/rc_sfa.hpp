@@ -4,6 +4,8 @@
 // -> SFA on the standardised [u; x] (7.5, 7.6) -> FastICA (7.14, sorted by kurtosis 7.15) ->
 // outputs held back to the original rate -> Bayesian place-cell decoding (7.16-7.18).
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "rcnav/engine/place_cells.hpp"
@@ -49,7 +51,32 @@ struct RcSfaOutcome {
   Index sfa_dropped = 0;         // near-singular directions dropped by SFA
   int ica_iterations = 0;
   bool ica_converged = false;
+  // Wall time of the stages (reported, never compared): SFA fit and transform, FastICA fit and
+  // transform, the decoders and scores; the harvest is timed by the caller.
+  double seconds_sfa = 0.0, seconds_ica = 0.0, seconds_decode = 0.0;
 };
+
+// The reservoir-rate features [u; x] of one random reservoir (seed) on T x n_i inputs at the
+// original rate: ceil(T / d_t) x (n_i + n_r). The states are streamed into the matrix (no
+// second copy of the states is held).
+MatrixXd rc_sfa_features(const RcSfaSettings& settings, const MatrixXd& inputs, std::uint64_t seed);
+// The same reservoir run on several input sequences, each from x = 0; sequences of equal length
+// are stepped together as one batch (one matrix product per step, engine::harvest_blocks), so
+// e.g. one test segment under many noise draws costs about one GEMM-bound run.
+std::vector<MatrixXd> rc_sfa_features(const RcSfaSettings& settings, std::span<const MatrixXd> inputs,
+                                      std::uint64_t seed);
+
+// The fitted layers of one reservoir and one fold, kept to score new (e.g. noisy) test data.
+struct RcSfaModels {
+  kernels::SfaModel sfa;
+  kernels::FastIcaModel ica;
+  engine::PlaceCellDecoder decoder;  // ICA decoder
+};
+
+// The pipeline from features (rc_sfa_features of the same settings and seed); T = original-rate
+// rows (positions.rows()). `models`, when given, receives the fitted layers.
+RcSfaOutcome run_rc_sfa_on(const RcSfaSettings& settings, const MatrixXd& features, const MatrixXd& positions,
+                           std::uint64_t seed, TestFold fold = {}, std::optional<RcSfaModels>* models = nullptr);
 
 // inputs: T x n_i sensor readings at the original rate; positions: T x 2 (x, y). By default the
 // first train_fraction of the downsampled samples (after the reservoir's warm-up rows) train SFA,

@@ -51,6 +51,7 @@ enum DataStream : std::uint64_t {
   kRecording = 1,        // the (training) recording
   kSecondRecording = 2,  // a test recording (ch4.kidnap.S6) or a second world (ch7.sfa.S6dyn)
   kFaultDraws = 2,       // ch6.faulttol.S5: which sensors break (it has one recording)
+  kSensorNoise = 3,      // added sensor noise (ch7.noise.E3: training and test draws)
 };
 std::uint64_t data_seed(const RunContext& context, std::initializer_list<std::uint64_t> path);
 

@@ -1,0 +1,32 @@
+#pragma once
+// What the chapter 7 experiments share beyond the pipeline (rc_sfa.hpp): the settings from a
+// config, and the place-field, heading and trajectory figures.
+#include <string>
+#include <vector>
+
+#include "ch7/rc_sfa.hpp"
+#include "rcnav/experiments/config.hpp"
+#include "rcnav/sims/map.hpp"
+
+namespace rcnav::experiments::ch7 {
+
+// [reservoir], [sfa], [ica], [decoder] and protocol.train_fraction; the decoder grid spans the
+// map (0..width, 0..height). Bad values -> InvalidArgument naming the key.
+RcSfaSettings settings_from_config(const Config& cfg, const sims::MapSpec& map);
+
+// A unit's mean activation on a grid of nx x ny cells (NaN where the robot never was).
+std::vector<double> field_map(const MatrixXd& activations, Index unit, const MatrixXd& positions,
+                              const engine::PlaceGridOptions& g, Index nx, Index ny);
+
+// The field map of one unit as a heat map over the map's walls.
+void field_figure(const std::string& title, const MatrixXd& activations, Index unit, const MatrixXd& positions,
+                  const engine::PlaceGridOptions& g, Index nx, Index ny, const sims::MapSpec& map,
+                  const std::string& path);
+
+// Fig. 7.7 / 7.8 / 7.11: true and decoded trajectories (map_path; none when empty), and x(t),
+// y(t) with the Euclidean error (time_path). `unit` names the axis ("d.u.", "cm").
+void trajectory_figures(const std::string& fig, const MatrixXd& decoded, const MatrixXd& truth, Index first_step,
+                        const sims::MapSpec& map, const std::string& map_path, const std::string& time_path,
+                        const std::string& unit = "d.u.");
+
+}  // namespace rcnav::experiments::ch7
