@@ -156,6 +156,31 @@ TEST_CASE("ch7.noise.E3 scores one trained model per run on noisy copies of the 
   REQUIRE(fs::file_size(s.out_dir / s.result.figures.front().file) > 200);
 }
 
+TEST_CASE("ch7.leak.E3 and ch7.grid-scaling-sr.E3 score every cell with the same reservoir seeds", "[ch7][e3]") {
+  const auto leak = run_tiny("ch7.leak.E3", {"sweep.x_values=[0.05, 1.0]", "protocol.reservoirs=2"});
+  REQUIRE(row_named(leak, "test position error at leak = 0.05").n == 2);
+  const auto& best = row_named(leak, "best cell's leak");
+  REQUIRE(best.thesis.value() == Approx(0.07));
+  const double e05 = row_named(leak, "test position error at leak = 0.05").rcnav_mean;
+  const double e1 = row_named(leak, "test position error at leak = 1").rcnav_mean;
+  REQUIRE(best.rcnav_mean == (e05 <= e1 ? 0.05 : 1.0));  // the best cell is the lowest error
+  REQUIRE(leak.result.claims.size() == 2);
+  REQUIRE(leak.result.claims[1].passed == (e05 < e1));
+  // Run r has the same reservoir seed in every cell: two cells with the same value give the
+  // same error.
+  const auto twice = run_tiny("ch7.leak.E3", {"sweep.x_values=[0.3, 0.3]", "protocol.reservoirs=1"}, "twice");
+  REQUIRE(twice.result.rows[0].rcnav_mean == twice.result.rows[1].rcnav_mean);
+
+  const auto grid = run_tiny("ch7.grid-scaling-sr.E3",
+                             {"sweep.x_values=[0.5, 2.5]", "sweep.y_values=[0.9, 1.3]", "protocol.reservoirs=1"});
+  REQUIRE(row_named(grid, "test position error at input_scaling = 2.5, spectral_radius = 1.3").n == 1);
+  REQUIRE(row_named(grid, "best cell's spectral_radius").thesis.value() == Approx(0.9));
+  REQUIRE(grid.result.claims.size() == 4);
+  REQUIRE(grid.result.details["errors_cell_major"].size() == 4);
+  REQUIRE(fs::file_size(grid.out_dir / "fig7_13_grid.svg") > 200);
+  REQUIRE_THROWS_WITH(run_tiny("ch7.leak.E3", {"sweep.x=\"leek\""}), Catch::Contains("leek"));
+}
+
 TEST_CASE("bad ch7 E3 configs fail naming the key", "[ch7][e3]") {
   REQUIRE_THROWS_WITH(run_tiny("ch7.noise.E3", {"noise.levels=[0.2, 0.1]"}), Catch::Contains("noise.levels"));
   REQUIRE_THROWS_WITH(run_tiny("ch7.noise.E3", {"noise.levels=[0.1, -0.2]"}), Catch::Contains("noise.levels"));

@@ -22,6 +22,7 @@
 #include <numbers>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "ch7/rc_sfa.hpp"
 #include "ch7/sfa_common.hpp"
@@ -29,6 +30,7 @@
 #include "common/figures.hpp"
 #include "common/protocol.hpp"
 #include "rcnav/engine/cross_validation.hpp"
+#include "rcnav/engine/reservoir_spec.hpp"
 #include "rcnav/engine/metrics.hpp"
 #include "rcnav/experiments/registry.hpp"
 #include "rcnav/experiments/svg_plot.hpp"
@@ -487,9 +489,143 @@ class NoiseE3 final : public CatalogueExperiment {
   }
 };
 
+// ---------------------------------------------------------------------------------------------
+// ch7.leak.E3 (one ReservoirSpec field swept) and ch7.grid-scaling-sr.E3 (two fields): every
+// cell runs protocol.reservoirs random reservoirs; run r uses the same reservoir seed in every cell, so
+// the cells differ only in the swept fields (common random numbers).
+
+struct Axis {
+  std::string field;
+  std::vector<double> values;
+};
+
+Axis axis_from_config(const Config& cfg, const std::string& key) {
+  Axis a{cfg.string("sweep." + key), cfg.numbers("sweep." + key + "_values")};
+  if (a.values.empty()) throw InvalidArgument("sweep." + key + "_values: needs at least one value");
+  engine::ReservoirSpec probe;
+  engine::set_field(probe, a.field, fmt::format("{}", a.values.front()));  // names an unknown field
+  return a;
+}
+
+class SweepE3 final : public CatalogueExperiment {
+ public:
+  SweepE3(std::string id, bool two_d) : CatalogueExperiment(std::move(id)), two_d_(two_d) {}
+
+  ExperimentResult run(const RunContext& c) const override {
+    const Config& cfg = c.config;
+    const int runs = reservoir_count(c);  // runs per cell
+    const Axis x = axis_from_config(cfg, "x");
+    const Axis y = two_d_ ? axis_from_config(cfg, "y") : Axis{"", {0.0}};
+    nlohmann::json timing = nlohmann::json::object();
+    auto t0 = Clock::now();
+    const Data d = record(cfg, recording_seed(c, 0));
+    timing["record_s"] = seconds_since(t0);
+    const RcSfaSettings base = settings_from_config(cfg, d.run.world.map());
+    const std::size_t nx = x.values.size(), ny = y.values.size(), cells = nx * ny;
+    std::vector<RcSfaSettings> cell(cells, base);
+    for (std::size_t iy = 0; iy < ny; ++iy)
+      for (std::size_t ix = 0; ix < nx; ++ix) {
+        auto& sp = cell[iy * nx + ix].reservoir;
+        engine::set_field(sp, x.field, fmt::format("{}", x.values[ix]));
+        if (two_d_) engine::set_field(sp, y.field, fmt::format("{}", y.values[iy]));
+        sp.validate();
+      }
+    t0 = Clock::now();
+    std::vector<double> err(cells * static_cast<std::size_t>(runs));
+    for_each_reservoir(static_cast<int>(err.size()), c.progress, [&](int task) {
+      const auto k = static_cast<std::size_t>(task) / static_cast<std::size_t>(runs);
+      const int r = task % runs;
+      err[static_cast<std::size_t>(task)] = run_rc_sfa(cell[k], d.run.inputs, d.positions, reservoir_seed(c.seed, r)).ica_error;
+    });
+    timing["cells_s"] = seconds_since(t0);
+    std::vector<Statistic> stats;
+    for (std::size_t k = 0; k < cells; ++k)
+      stats.push_back(make_statistic(std::vector<double>(err.begin() + static_cast<long>(k) * runs,
+                                                         err.begin() + static_cast<long>(k + 1) * runs)));
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < cells; ++k)
+      if (stats[k].mean < stats[best].mean) best = k;
+
+    ExperimentResult res;
+    auto label = [&](std::size_t k) {
+      return two_d_ ? fmt::format("{} = {:g}, {} = {:g}", x.field, x.values[k % nx], y.field, y.values[k / nx])
+                    : fmt::format("{} = {:g}", x.field, x.values[k]);
+    };
+    for (std::size_t k = 0; k < cells; ++k)
+      res.rows.push_back(make_row(id(), "test position error at " + label(k), "cm", stats[k], cfg, ""));
+    res.rows.push_back(make_row(id(), "best cell's " + x.field, "", make_statistic(std::vector<double>{x.values[best % nx]}),
+                                cfg, "thesis.best_x"));
+    if (two_d_)
+      res.rows.push_back(make_row(id(), "best cell's " + y.field, "",
+                                  make_statistic(std::vector<double>{y.values[best / nx]}), cfg, "thesis.best_y"));
+    const double bx = x.values[best % nx];
+    const double lo = cfg.number("claims.best_x_min"), hi = cfg.number("claims.best_x_max");
+    res.claims.push_back({fmt::format("the best {} lies in [{:g}, {:g}] (thesis optimum {:g})", x.field, lo, hi,
+                                      cfg.number("thesis.best_x")),
+                          bx >= lo && bx <= hi,
+                          fmt::format("best cell {}: {:.1f} cm ({} runs per cell)", label(best), stats[best].mean, runs)});
+    if (!two_d_) {
+      // "Short-term memory matters": the best leak beats no leak (the largest value, 1).
+      const auto& last = stats.back();
+      res.claims.push_back({fmt::format("a leaky reservoir beats {} = {:g}", x.field, x.values.back()),
+                            stats[best].mean < last.mean && best != nx - 1,
+                            fmt::format("{:.1f} cm at {} vs {:.1f} cm at {} = {:g}", stats[best].mean, label(best),
+                                        last.mean, x.field, x.values.back())});
+      std::vector<double> xs = x.values;
+      sweep_figure(fmt::format("Fig. 7.14: test position error against {}", x.field), x.field, xs, stats, true,
+                   (c.out_dir / "fig7_14_leak.svg").string());
+      res.figures.push_back({"fig7_14_leak.svg", "Fig. 7.14: error (mean and std) against the leak rate"});
+    } else {
+      // rho <= threshold better on average; higher input scaling better.
+      const double rho_split = cfg.number("claims.y_split");
+      double below = 0, nb = 0, above = 0, na = 0;
+      for (std::size_t k = 0; k < cells; ++k)
+        (y.values[k / nx] <= rho_split ? (below += stats[k].mean, nb += 1) : (above += stats[k].mean, na += 1));
+      res.claims.push_back({fmt::format("{} <= {:g} is better on average", y.field, rho_split),
+                            nb > 0 && na > 0 && below / nb < above / na,
+                            fmt::format("mean error {:.1f} cm over the {} cells with {} <= {:g}, {:.1f} cm over the {} above",
+                                        nb > 0 ? below / nb : NAN, nb, y.field, rho_split, na > 0 ? above / na : NAN, na)});
+      auto column_mean = [&](std::size_t ix) {
+        double m = 0;
+        for (std::size_t iy = 0; iy < ny; ++iy) m += stats[iy * nx + ix].mean / static_cast<double>(ny);
+        return m;
+      };
+      res.claims.push_back({fmt::format("a higher {} is better", x.field), column_mean(nx - 1) < column_mean(0),
+                            fmt::format("mean error over {}: {:.1f} cm at {} = {:g}, {:.1f} cm at {:g}", y.field,
+                                        column_mean(0), x.field, x.values.front(), column_mean(nx - 1), x.values.back())});
+      const double ylo = cfg.number("claims.best_y_min"), yhi = cfg.number("claims.best_y_max");
+      const double by = y.values[best / nx];
+      res.claims.push_back({fmt::format("the best {} lies in [{:g}, {:g}] (thesis optimum {:g})", y.field, ylo, yhi,
+                                        cfg.number("thesis.best_y")),
+                            by >= ylo && by <= yhi, fmt::format("best cell {}: {:.1f} cm", label(best), stats[best].mean)});
+      std::vector<double> heat;
+      for (const auto& st : stats) heat.push_back(st.mean);
+      SvgPlot plot(fmt::format("Fig. 7.13: test position error (cm) over {} x {} (dark = low)", x.field, y.field),
+                   x.field + " (cell index)", y.field + " (cell index)");
+      plot.heatmap(heat, static_cast<int>(nx), static_cast<int>(ny), -0.5, static_cast<double>(nx) - 0.5, -0.5,
+                   static_cast<double>(ny) - 0.5);
+      plot.save((c.out_dir / "fig7_13_grid.svg").string());
+      res.figures.push_back({"fig7_13_grid.svg", fmt::format("Fig. 7.13: error over the grid; columns {} = {}, rows {} = {}",
+                                                             x.field, fmt::join(x.values, ", "), y.field,
+                                                             fmt::join(y.values, ", "))});
+    }
+    res.details = {{"x", x.field}, {"x_values", x.values}, {"runs_per_cell", runs}, {"errors_cell_major", err},
+                   {"seconds", timing}, {"recording", d.run.stats}};
+    if (two_d_) res.details["y"] = y.field, res.details["y_values"] = y.values;
+    return res;
+  }
+
+ private:
+  bool two_d_;
+};
+
 }  // namespace
 
 std::shared_ptr<const Experiment> make_sfa_e3() { return std::make_shared<SfaE3>(); }
 std::shared_ptr<const Experiment> make_noise_e3() { return std::make_shared<NoiseE3>(); }
+std::shared_ptr<const Experiment> make_grid_scaling_sr_e3() {
+  return std::make_shared<SweepE3>("ch7.grid-scaling-sr.E3", true);
+}
+std::shared_ptr<const Experiment> make_leak_e3() { return std::make_shared<SweepE3>("ch7.leak.E3", false); }
 
 }  // namespace rcnav::experiments::ch7
