@@ -165,7 +165,7 @@ TEST_CASE("ch7.leak.E3 and ch7.grid-scaling-sr.E3 score every cell with the same
   const double e1 = row_named(leak, "test position error at leak = 1").rcnav_mean;
   REQUIRE(best.rcnav_mean == (e05 <= e1 ? 0.05 : 1.0));  // the best cell is the lowest error
   REQUIRE(leak.result.claims.size() == 2);
-  REQUIRE(leak.result.claims[1].passed == (e05 < e1));
+  REQUIRE(leak.result.claims[1].passed == (e05 < 0.95 * e1));  // claims.margin = 5 %
   // Run r has the same reservoir seed in every cell: two cells with the same value give the
   // same error.
   const auto twice = run_tiny("ch7.leak.E3", {"sweep.x_values=[0.3, 0.3]", "protocol.reservoirs=1"}, "twice");
@@ -179,6 +179,19 @@ TEST_CASE("ch7.leak.E3 and ch7.grid-scaling-sr.E3 score every cell with the same
   REQUIRE(grid.result.details["errors_cell_major"].size() == 4);
   REQUIRE(fs::file_size(grid.out_dir / "fig7_13_grid.svg") > 200);
   REQUIRE_THROWS_WITH(run_tiny("ch7.leak.E3", {"sweep.x=\"leek\""}), Catch::Contains("leek"));
+}
+
+TEST_CASE("ch7.tau.E3 records one run per tau and checks the randomness claim", "[ch7][e3]") {
+  const auto s = run_tiny("ch7.tau.E3", {"protocol.reservoirs=1"});
+  REQUIRE(s.result.rows.size() == 3);
+  const double e0 = row_named(s, "test position error at tau = 0").rcnav_mean;
+  const double e2 = row_named(s, "test position error at tau = 0.02").rcnav_mean;
+  const double e3 = row_named(s, "test position error at tau = 0.03").rcnav_mean;
+  REQUIRE(s.result.claims.size() == 1);
+  REQUIRE(s.result.claims[0].passed == (e0 < e2 && e2 < e3));
+  // tau = 0 never switches sides; the others may.
+  REQUIRE(s.result.details["recordings"][0]["side_switches"].get<int>() == 0);
+  REQUIRE_THROWS_WITH(run_tiny("ch7.tau.E3", {"sweep.taus=[0.03, 0.02]"}), Catch::Contains("sweep.taus"));
 }
 
 TEST_CASE("bad ch7 E3 configs fail naming the key", "[ch7][e3]") {

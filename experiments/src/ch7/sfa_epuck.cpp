@@ -565,11 +565,14 @@ class SweepE3 final : public CatalogueExperiment {
                           bx >= lo && bx <= hi,
                           fmt::format("best cell {}: {:.1f} cm ({} runs per cell)", label(best), stats[best].mean, runs)});
     if (!two_d_) {
-      // "Short-term memory matters": the best leak beats no leak (the largest value, 1).
+      // "Short-term memory matters": the best leak beats no leak (the largest value, 1) by at
+      // least claims.margin of the latter's error.
       const auto& last = stats.back();
-      res.claims.push_back({fmt::format("a leaky reservoir beats {} = {:g}", x.field, x.values.back()),
-                            stats[best].mean < last.mean && best != nx - 1,
-                            fmt::format("{:.1f} cm at {} vs {:.1f} cm at {} = {:g}", stats[best].mean, label(best),
+      const double margin = cfg.number_in("claims.margin", 0.0, 1.0);
+      res.claims.push_back({fmt::format("a leaky reservoir beats {} = {:g} by at least {:g} %", x.field, x.values.back(),
+                                        100.0 * margin),
+                            best != nx - 1 && stats[best].mean < (1.0 - margin) * last.mean,
+                            fmt::format("{:.2f} cm at {} vs {:.2f} cm at {} = {:g}", stats[best].mean, label(best),
                                         last.mean, x.field, x.values.back())});
       std::vector<double> xs = x.values;
       sweep_figure(fmt::format("Fig. 7.14: test position error against {}", x.field), x.field, xs, stats, true,
@@ -619,6 +622,55 @@ class SweepE3 final : public CatalogueExperiment {
   bool two_d_;
 };
 
+// ---------------------------------------------------------------------------------------------
+// ch7.tau.E3: the wall follower's switching probability tau (Sec. 7.4.3: "the more random the
+// movement, the more difficult the place cell learning"; the thesis gives no numbers). One
+// recording per tau, all from the same recording seed, so they differ only in tau; the same
+// reservoir seeds for every tau.
+
+class TauE3 final : public CatalogueExperiment {
+ public:
+  TauE3() : CatalogueExperiment("ch7.tau.E3") {}
+
+  ExperimentResult run(const RunContext& c) const override {
+    const Config& cfg = c.config;
+    const int n = reservoir_count(c);
+    const std::vector<double> taus = cfg.numbers("sweep.taus");
+    if (taus.size() < 2) throw InvalidArgument("sweep.taus: needs at least 2 values");
+    for (std::size_t i = 0; i < taus.size(); ++i)
+      if (!(taus[i] >= 0.0 && taus[i] <= 1.0) || (i > 0 && !(taus[i] > taus[i - 1])))
+        throw InvalidArgument(fmt::format("sweep.taus: {} (ascending values in [0, 1])", taus[i]));
+    nlohmann::json timing = nlohmann::json::object(), switches = nlohmann::json::array();
+    ExperimentResult res;
+    std::vector<Statistic> stats;
+    auto t0 = Clock::now();
+    for (double tau : taus) {
+      Config ct = cfg;
+      ct.set("controller.tau", fmt::format("{}", tau));
+      const Data d = record(ct, recording_seed(c, 0));
+      const RcSfaSettings s = settings_from_config(ct, d.run.world.map());
+      std::vector<double> err(static_cast<std::size_t>(n));
+      for_each_reservoir(n, c.progress, [&](int r) {
+        err[static_cast<std::size_t>(r)] = run_rc_sfa(s, d.run.inputs, d.positions, reservoir_seed(c.seed, r)).ica_error;
+      });
+      stats.push_back(make_statistic(err));
+      res.rows.push_back(make_row(id(), fmt::format("test position error at tau = {:g}", tau), "cm", stats.back(), cfg, ""));
+      switches.push_back(d.run.stats);
+    }
+    timing["total_s"] = seconds_since(t0);
+    bool increasing = true;
+    std::string evidence;
+    for (std::size_t i = 0; i < taus.size(); ++i) {
+      if (i > 0 && !(stats[i].mean > stats[i - 1].mean)) increasing = false;
+      evidence += fmt::format("{}tau {:g}: {:.1f} cm", i == 0 ? "" : "; ", taus[i], stats[i].mean);
+    }
+    res.claims.push_back({"the more random the movement (higher tau), the larger the place-cell error", increasing,
+                          evidence + fmt::format(" ({} reservoirs each; rule: strictly increasing)", n)});
+    res.details = {{"taus", taus}, {"recordings", switches}, {"seconds", timing}};
+    return res;
+  }
+};
+
 }  // namespace
 
 std::shared_ptr<const Experiment> make_sfa_e3() { return std::make_shared<SfaE3>(); }
@@ -626,6 +678,7 @@ std::shared_ptr<const Experiment> make_noise_e3() { return std::make_shared<Nois
 std::shared_ptr<const Experiment> make_grid_scaling_sr_e3() {
   return std::make_shared<SweepE3>("ch7.grid-scaling-sr.E3", true);
 }
+std::shared_ptr<const Experiment> make_tau_e3() { return std::make_shared<TauE3>(); }
 std::shared_ptr<const Experiment> make_leak_e3() { return std::make_shared<SweepE3>("ch7.leak.E3", false); }
 
 }  // namespace rcnav::experiments::ch7
