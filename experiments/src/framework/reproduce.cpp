@@ -52,6 +52,13 @@ std::string report_markdown(const std::vector<RunSummary>& runs, Protocol protoc
       for (const auto& c : r.result.claims)
         md += fmt::format("| {} | {} | {} |\n", c.text, c.passed ? "PASS" : "FAIL", c.evidence);
     }
+    // Per-stage wall times, where the experiment reports them (details.seconds: name -> s).
+    if (const auto it = r.result.details.find("seconds"); it != r.result.details.end() && it->is_object()) {
+      std::string stages;
+      for (const auto& [name, v] : it->items())
+        if (v.is_number()) stages += fmt::format("{}{} {:.1f}", stages.empty() ? "" : ", ", name, v.get<double>());
+      if (!stages.empty()) md += "\nStage times (s): " + stages + ".\n";
+    }
     for (const auto& f : r.result.figures)
       md += fmt::format("\n![{}]({}/{})\n*{}*\n", f.caption, r.id, f.file, f.caption);
   }
