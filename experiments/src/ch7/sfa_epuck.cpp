@@ -584,8 +584,10 @@ class SweepE3 final : public CatalogueExperiment {
       double below = 0, nb = 0, above = 0, na = 0;
       for (std::size_t k = 0; k < cells; ++k)
         (y.values[k / nx] <= rho_split ? (below += stats[k].mean, nb += 1) : (above += stats[k].mean, na += 1));
-      res.claims.push_back({fmt::format("{} <= {:g} is better on average", y.field, rho_split),
-                            nb > 0 && na > 0 && below / nb < above / na,
+      const double margin = cfg.number_in("claims.margin", 0.0, 1.0);
+      res.claims.push_back({fmt::format("{} <= {:g} is better on average (by at least {:g} %)", y.field, rho_split,
+                                        100.0 * margin),
+                            nb > 0 && na > 0 && below / nb < (1.0 - margin) * (above / na),
                             fmt::format("mean error {:.1f} cm over the {} cells with {} <= {:g}, {:.1f} cm over the {} above",
                                         nb > 0 ? below / nb : NAN, nb, y.field, rho_split, na > 0 ? above / na : NAN, na)});
       auto column_mean = [&](std::size_t ix) {
