@@ -69,3 +69,9 @@ add_executable(example_mackey_glass ${PROJECT_SOURCE_DIR}/docs/examples/mackey_g
 target_link_libraries(example_mackey_glass PRIVATE rcnav::engine rcnav_flags)
 add_test(NAME examples/mackey_glass COMMAND example_mackey_glass)
 set_tests_properties(examples/mackey_glass PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "NRMSE 0\\.0[0-3]")
+
+# The SLURM job-array templates (scripts/slurm/, docs/cluster.md), run here with faked array
+# tasks and a fake sbatch: shards merge into the single-process table byte for byte.
+add_test(NAME scripts/slurm_templates
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slurm_templates.sh $<TARGET_FILE:rcnav> ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts/slurm_templates PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "slurm: ok")

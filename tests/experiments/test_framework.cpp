@@ -207,6 +207,14 @@ TEST_CASE("run_experiment writes results.json, table.csv and table.md", "[runner
   REQUIRE(row.rcnav_mean <= 12.0);
   REQUIRE(row.diff().value() == Approx(row.rcnav_mean - 1.0));
   REQUIRE(row.differs_notably());
+  // A quick run's differing row blames the quick protocol, not the map.
+  ExperimentRunOptions q = o;
+  q.protocol = Protocol::Quick;
+  q.out_dir = fresh_dir("run_quick");
+  const auto quick = run_experiment(toy, q);
+  REQUIRE(quick.result.rows[0].differs_notably());
+  CHECK(quick.result.rows[0].note == kQuickProtocolNote);
+  CHECK(slurp(q.out_dir / "table.md").find("compare with --full") != std::string::npos);
   // Same seed, same numbers; another seed, other numbers.
   REQUIRE(run_experiment(toy, o).result.rows[0].rcnav_mean == row.rcnav_mean);
   o.seed += 1;
@@ -331,6 +339,32 @@ TEST_CASE("the report lists every run with its rows and claim verdicts", "[repro
   REQUIRE(md.find("protocol **quick**") != std::string::npos);
   REQUIRE(md.find("## test.toy") != std::string::npos);
   REQUIRE(md.find("| value exceeds size | PASS |") != std::string::npos);
+}
+
+TEST_CASE("claims across experiments: S5 pose harder than S4 where both ran", "[reproduce]") {
+  const auto summary = [](const char* id, double mean) {
+    RunSummary r;
+    r.id = id;
+    ResultRow row;
+    row.experiment = id;
+    row.metric = "test NMSE (mean of x, y, heading)";
+    row.rcnav_mean = mean;
+    row.n = 2;
+    r.result.rows.push_back(row);
+    return r;
+  };
+  const auto passed = cross_experiment_claims({summary("ch4.pose.S4", 0.1), summary("ch4.pose.S5", 0.5)});
+  REQUIRE(passed.size() == 1);
+  CHECK(passed[0].passed);
+  CHECK(passed[0].evidence.find("rule:") != std::string::npos);
+  const auto failed = cross_experiment_claims({summary("ch4.pose.S4", 0.9), summary("ch4.pose.S5", 0.5)});
+  REQUIRE(failed.size() == 1);
+  CHECK_FALSE(failed[0].passed);
+  // Only one of the two ran: no claim, and no section in the report.
+  CHECK(cross_experiment_claims({summary("ch4.pose.S5", 0.5)}).empty());
+  CHECK(report_markdown({summary("ch4.pose.S5", 0.5)}, Protocol::Quick, 1.0).find("Claims across") == std::string::npos);
+  CHECK(report_markdown({summary("ch4.pose.S4", 0.9), summary("ch4.pose.S5", 0.5)}, Protocol::Quick, 1.0)
+            .find("| S5 pose estimation is harder than S4 (ch4.pose.S5 vs ch4.pose.S4) | FAIL |") != std::string::npos);
 }
 
 }  // namespace rcnav_test_experiments_framework

@@ -25,6 +25,33 @@ bool selected(const std::string& id, const std::vector<std::string>& only) {
 
 }  // namespace
 
+namespace {
+
+const ResultRow* find_row(const std::vector<RunSummary>& runs, const std::string& id, const std::string& metric) {
+  for (const auto& r : runs)
+    if (r.id == id)
+      for (const auto& row : r.result.rows)
+        if (row.metric == metric) return &row;
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<Claim> cross_experiment_claims(const std::vector<RunSummary>& runs) {
+  std::vector<Claim> claims;
+  const std::string metric = "test NMSE (mean of x, y, heading)";
+  const ResultRow* s4 = find_row(runs, "ch4.pose.S4", metric);
+  const ResultRow* s5 = find_row(runs, "ch4.pose.S5", metric);
+  if (s4 && s5) {
+    std::string evidence = fmt::format("rule: S5's mean test NMSE above S4's; S5 {:.4g} (n = {}), S4 {:.4g} (n = {})",
+                                       s5->rcnav_mean, s5->n, s4->rcnav_mean, s4->n);
+    if (s5->thesis && s4->thesis) evidence += fmt::format("; thesis {:.4g} vs {:.4g}", *s5->thesis, *s4->thesis);
+    claims.push_back({"S5 pose estimation is harder than S4 (ch4.pose.S5 vs ch4.pose.S4)",
+                      s5->rcnav_mean > s4->rcnav_mean, evidence});
+  }
+  return claims;
+}
+
 std::string report_markdown(const std::vector<RunSummary>& runs, Protocol protocol, double total_seconds) {
   std::string md = "# rcnav reproduction report\n\n";
   md += fmt::format(
@@ -47,6 +74,10 @@ std::string report_markdown(const std::vector<RunSummary>& runs, Protocol protoc
     for (const auto& c : r.result.claims) passed += c.passed;
     md += fmt::format("| [{}](#{}) | {:.1f} | {:.0f} | {} | {}/{} |\n", r.id, r.id, r.wall_seconds,
                       r.peak_rss_mb, r.result.rows.size(), passed, r.result.claims.size());
+  }
+  if (const auto cross = cross_experiment_claims(runs); !cross.empty()) {
+    md += "\n## Claims across experiments\n\n| thesis claim | verdict | evidence |\n|---|---|---|\n";
+    for (const auto& c : cross) md += fmt::format("| {} | {} | {} |\n", c.text, c.passed ? "PASS" : "FAIL", c.evidence);
   }
   for (const auto& r : runs) {
     md += fmt::format("\n## {}\n\n", r.id);

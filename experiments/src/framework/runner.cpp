@@ -145,8 +145,12 @@ RunSummary run_experiment(const Experiment& experiment, const ExperimentRunOptio
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.peak_rss_mb = peak_rss_mb();
   if (config.has("report.calibration")) summary.calibration = config.string("report.calibration");
-  for (auto& row : summary.result.rows)
+  for (auto& row : summary.result.rows) {
     if (row.experiment.empty()) row.experiment = experiment.id();
+    // A quick run's gap is first the quick protocol's (E3 location: 53.9 % quick, 83.5 % full),
+    // so its reason says that instead of blaming maps or models.
+    if (options.protocol == Protocol::Quick && row.differs_notably()) row.note = kQuickProtocolNote;
+  }
 
   nlohmann::json j = to_json(summary.result);
   j["experiment"] = experiment.id();

@@ -17,6 +17,11 @@ struct ReproduceOptions {
 // out_dir/REPORT.md and out_dir/report.json. Returns the summaries.
 std::vector<RunSummary> reproduce(const ReproduceOptions& options);
 
+// The thesis's claims that compare two experiments, checked where both ran: today "S5 pose
+// estimation is harder than S4" (Tables 4.4, 4.5): ch4.pose.S5's mean test NMSE (the row
+// "test NMSE (mean of x, y, heading)") above ch4.pose.S4's. Listed in REPORT.md.
+std::vector<Claim> cross_experiment_claims(const std::vector<RunSummary>& runs);
+
 // The report text for finished runs (also used by tests).
 std::string report_markdown(const std::vector<RunSummary>& runs, Protocol protocol,
                             double total_seconds);

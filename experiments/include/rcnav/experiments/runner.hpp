@@ -29,6 +29,10 @@ struct RunSummary {
   std::string calibration;
 };
 
+// The reason a quick run gives on every row outside the thesis's tolerance.
+inline constexpr const char* kQuickProtocolNote =
+    "quick protocol: fewer reservoirs and shorter data than the thesis's; compare with --full";
+
 // Builds the config (defaults, protocol, overrides) of an experiment; throws InvalidArgument.
 Config make_config(const Experiment& experiment, Protocol protocol,
                    const std::vector<std::string>& overrides);
