@@ -4,7 +4,7 @@
 #   scripts/compare-tables.sh OLD NEW
 # For every experiment folder (one holding table.csv) of OLD: table.csv must be byte-identical
 # in NEW, and results.json equal once the fields that measure the run itself (wall_seconds,
-# peak_rss_mb, "*_seconds" entries inside details, and result rows in seconds, unit "s") are
+# peak_rss_mb, "seconds" and "*_seconds" entries inside details, and result rows in seconds, unit "s") are
 # removed; SVG figures must be byte-identical. Prints one line per difference and exits 1 if there is any, 0 if
 # none, 2 on bad arguments. Needs python3 (for the JSON comparison).
 set -euo pipefail
@@ -36,7 +36,7 @@ def strip(x):
         return None  # a row in seconds measures the machine
     if isinstance(x, dict):
         return {k: strip(v) for k, v in x.items()
-                if k not in ("wall_seconds", "peak_rss_mb") and not k.endswith("_seconds")
+                if k not in ("wall_seconds", "peak_rss_mb", "seconds") and not k.endswith("_seconds")
                 and not k.endswith("seconds_per_step") and k != "timings"}
     if isinstance(x, list):
         return [strip(v) for v in x]

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include <fmt/format.h>
 
@@ -54,6 +55,19 @@ std::vector<double> field_map(const MatrixXd& activations, Index unit, const Mat
   }
   for (std::size_t i = 0; i < sum.size(); ++i) sum[i] = count[i] > 0 ? sum[i] / count[i] : NAN;
   return sum;
+}
+
+void unit_field_figures(const UnitFieldFigures& what, const std::vector<Index>& units, const MatrixXd& activations,
+                        const MatrixXd& positions, const engine::PlaceGridOptions& g, Index nx, Index ny,
+                        const sims::MapSpec& map, const std::string& out_dir, std::vector<Figure>& figures) {
+  for (const Index unit : units) {
+    if (unit >= activations.cols()) continue;
+    const std::string file = fmt::format("{}{}_position.svg", what.stem, unit + 1);
+    field_figure(fmt::format("{}: {} unit {} against position (test data{})", what.figure, what.layer, unit + 1,
+                             what.title_note),
+                 activations, unit, positions, g, nx, ny, map, (std::filesystem::path(out_dir) / file).string());
+    figures.push_back({file, fmt::format("{}: {} unit {} {}", what.figure, what.layer, unit + 1, what.caption_tail)});
+  }
 }
 
 void field_figure(const std::string& title, const MatrixXd& activations, Index unit, const MatrixXd& positions,

@@ -6,6 +6,7 @@
 
 #include "ch7/rc_sfa.hpp"
 #include "rcnav/experiments/config.hpp"
+#include "rcnav/experiments/result.hpp"
 #include "rcnav/sims/map.hpp"
 
 namespace rcnav::experiments::ch7 {
@@ -22,6 +23,21 @@ std::vector<double> field_map(const MatrixXd& activations, Index unit, const Mat
 void field_figure(const std::string& title, const MatrixXd& activations, Index unit, const MatrixXd& positions,
                   const engine::PlaceGridOptions& g, Index nx, Index ny, const sims::MapSpec& map,
                   const std::string& path);
+
+// Place-field figures of some units of one layer (units the layer lacks are skipped): files
+// "<stem><k>_position.svg" in out_dir for unit index k - 1, titled "<figure>: <layer> unit <k>
+// against position (test data<title_note>)" and captioned "<figure>: <layer> unit <k>
+// <caption_tail>"; each is appended to `figures`.
+struct UnitFieldFigures {
+  std::string figure;        // "Fig. 7.4(b)"
+  std::string layer;         // "SFA", "ICA"
+  std::string stem;          // "fig7_4b_sfa"
+  std::string title_note;    // "" or "; kurtosis order"
+  std::string caption_tail;  // "against position", "(place field)"
+};
+void unit_field_figures(const UnitFieldFigures& what, const std::vector<Index>& units, const MatrixXd& activations,
+                        const MatrixXd& positions, const engine::PlaceGridOptions& g, Index nx, Index ny,
+                        const sims::MapSpec& map, const std::string& out_dir, std::vector<Figure>& figures);
 
 // Fig. 7.7 / 7.8 / 7.11: true and decoded trajectories (map_path; none when empty), and x(t),
 // y(t) with the Euclidean error (time_path). `unit` names the axis ("d.u.", "cm").

@@ -334,19 +334,10 @@ class SfaE3 final : public CatalogueExperiment {
     const std::vector<double> test_heading(d.headings.begin() + first, d.headings.begin() + first + rows);
     trajectory_map_figure(map, d.positions, 20000, (c.out_dir / "fig7_3_e3_trajectory.svg").string());
     fig("fig7_3_e3_trajectory.svg", "Fig. 7.3: E3 and the trajectory of the wall follower");
-    for (Index unit : {Index{0}, Index{2}, Index{79}, Index{127}}) {
-      if (unit >= o0.sfa_test.cols()) continue;
-      const std::string file = fmt::format("fig7_9a_sfa{}_position.svg", unit + 1);
-      field_figure(fmt::format("Fig. 7.9(a): SFA unit {} against position (test data)", unit + 1), o0.sfa_test, unit,
-                   truth, s.grid, o0.grid_x, o0.grid_y, map, (c.out_dir / file).string());
-      fig(file, fmt::format("Fig. 7.9(a): SFA unit {} against position", unit + 1));
-    }
-    for (Index unit = 0; unit < std::min<Index>(4, o0.ica_test.cols()); ++unit) {
-      const std::string file = fmt::format("fig7_9b_ica{}_position.svg", unit + 1);
-      field_figure(fmt::format("Fig. 7.9(b): ICA unit {} against position (test data; kurtosis order)", unit + 1),
-                   o0.ica_test, unit, truth, s.grid, o0.grid_x, o0.grid_y, map, (c.out_dir / file).string());
-      fig(file, fmt::format("Fig. 7.9(b): ICA unit {} (place field)", unit + 1));
-    }
+    unit_field_figures({"Fig. 7.9(a)", "SFA", "fig7_9a_sfa", "", "against position"}, {0, 2, 79, 127}, o0.sfa_test,
+                       truth, s.grid, o0.grid_x, o0.grid_y, map, c.out_dir.string(), res.figures);
+    unit_field_figures({"Fig. 7.9(b)", "ICA", "fig7_9b_ica", "; kurtosis order", "(place field)"}, {0, 1, 2, 3},
+                       o0.ica_test, truth, s.grid, o0.grid_x, o0.grid_y, map, c.out_dir.string(), res.figures);
     const Index unit5 = std::min<Index>(4, o0.ica_test.cols() - 1);
     direction_map_figure(o0.ica_test, unit5, truth, test_heading, map, (c.out_dir / "fig7_10a_direction_map.svg").string());
     fig("fig7_10a_direction_map.svg", fmt::format("Fig. 7.10(a): ICA unit {} by heading", unit5 + 1));

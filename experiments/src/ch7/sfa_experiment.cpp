@@ -275,19 +275,10 @@ class RcSfaExperiment final : public CatalogueExperiment {
     auto fig = [&](const std::string& file, const std::string& caption) { res.figures.push_back({file, caption}); };
     sfa_time_figure(o0, first, (c.out_dir / "fig7_4a_sfa_time.svg").string());
     fig("fig7_4a_sfa_time.svg", "Fig. 7.4(a): SFA units 1, 12, 24 over the test steps");
-    for (Index unit : {Index{0}, Index{11}, Index{23}}) {
-      if (unit >= o0.sfa_test.cols()) continue;
-      const std::string file = fmt::format("fig7_4b_sfa{}_position.svg", unit + 1);
-      field_figure(fmt::format("Fig. 7.4(b): SFA unit {} against position (test data)", unit + 1), o0.sfa_test, unit,
-                   truth, s.grid, o0.grid_x, o0.grid_y, map, (c.out_dir / file).string());
-      fig(file, fmt::format("Fig. 7.4(b): SFA unit {} against position", unit + 1));
-    }
-    for (Index unit = 0; unit < std::min<Index>(4, o0.ica_test.cols()); ++unit) {
-      const std::string file = fmt::format("fig7_5a_ica{}_position.svg", unit + 1);
-      field_figure(fmt::format("Fig. 7.5(a): ICA unit {} against position (test data; kurtosis order)", unit + 1),
-                   o0.ica_test, unit, truth, s.grid, o0.grid_x, o0.grid_y, map, (c.out_dir / file).string());
-      fig(file, fmt::format("Fig. 7.5(a): ICA unit {} (place field)", unit + 1));
-    }
+    unit_field_figures({"Fig. 7.4(b)", "SFA", "fig7_4b_sfa", "", "against position"}, {0, 11, 23}, o0.sfa_test, truth,
+                       s.grid, o0.grid_x, o0.grid_y, map, c.out_dir.string(), res.figures);
+    unit_field_figures({"Fig. 7.5(a)", "ICA", "fig7_5a_ica", "; kurtosis order", "(place field)"}, {0, 1, 2, 3},
+                       o0.ica_test, truth, s.grid, o0.grid_x, o0.grid_y, map, c.out_dir.string(), res.figures);
     ordered_map_figure(o0, map, d.rec.location(), first, s.grid, (c.out_dir / "fig7_5b_ordered_ica.svg").string());
     fig("fig7_5b_ordered_ica.svg", "Fig. 7.5(b): spatially ordered ICA activation vs the true location");
     direction_figure(o0, d.rec, first, (c.out_dir / "fig7_6_direction.svg").string());
