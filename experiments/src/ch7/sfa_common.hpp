@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ch7/rc_sfa.hpp"
+#include "common/protocol.hpp"
 #include "rcnav/experiments/config.hpp"
 #include "rcnav/experiments/result.hpp"
 #include "rcnav/sims/map.hpp"
@@ -23,6 +24,14 @@ std::vector<double> field_map(const MatrixXd& activations, Index unit, const Mat
 void field_figure(const std::string& title, const MatrixXd& activations, Index unit, const MatrixXd& positions,
                   const engine::PlaceGridOptions& g, Index nx, Index ny, const sims::MapSpec& map,
                   const std::string& path);
+
+// The statistic of f(outcome) over the reservoirs' outcomes.
+template <class F>
+Statistic stat_over(const std::vector<RcSfaOutcome>& o, F f) {
+  std::vector<double> v;
+  for (const auto& x : o) v.push_back(f(x));
+  return make_statistic(v);
+}
 
 // Place-field figures of some units of one layer (units the layer lacks are skipped): files
 // "<stem><k>_position.svg" in out_dir for unit index k - 1, titled "<figure>: <layer> unit <k>

@@ -80,13 +80,6 @@ MatrixXd with_noise(const MatrixXd& u, double std, std::uint64_t seed) {
   return out;
 }
 
-template <class F>
-Statistic stat_over(const std::vector<RcSfaOutcome>& o, F f) {
-  std::vector<double> v;
-  for (const auto& x : o) v.push_back(f(x));
-  return make_statistic(v);
-}
-
 // All `folds` blocks of one recording as the test set for one reservoir, the states harvested
 // once. Returns the per-block outcomes (block 0 first; the last is the thesis's held-out tenth).
 std::vector<RcSfaOutcome> all_blocks(const RcSfaSettings& s, const MatrixXd& inputs, const MatrixXd& positions,

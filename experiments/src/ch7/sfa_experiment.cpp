@@ -97,13 +97,6 @@ CrossValidated cross_validated_errors(const RcSfaSettings& s, const Data& d, con
   return cv;
 }
 
-template <class F>
-Statistic stat_over(const std::vector<RcSfaOutcome>& o, F f) {
-  std::vector<double> v;
-  for (const auto& x : o) v.push_back(f(x));
-  return make_statistic(v);
-}
-
 // --- figures (reservoir 0) ---
 
 // Fig. 7.4(a): three SFA units over the test steps.
