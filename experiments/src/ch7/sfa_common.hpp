@@ -2,6 +2,7 @@
 // What the chapter 7 experiments share beyond the pipeline (rc_sfa.hpp): the settings from a
 // config, and the place-field, heading and trajectory figures.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ch7/rc_sfa.hpp"
@@ -31,6 +32,22 @@ Statistic stat_over(const std::vector<RcSfaOutcome>& o, F f) {
   std::vector<double> v;
   for (const auto& x : o) v.push_back(f(x));
   return make_statistic(v);
+}
+
+// The rows both SFA-layer experiments report (S6 and E3): the decoding error of the SFA units
+// (in `unit`), and the median place selectivity of the ICA and of the SFA units, whose
+// statistics it returns (ICA, SFA) for the claims.
+inline std::pair<Statistic, Statistic> add_sfa_and_selectivity_rows(ExperimentResult& res, const std::string& id,
+                                         const std::vector<RcSfaOutcome>& o, const Config& cfg,
+                                         const std::string& unit) {
+  res.rows.push_back(make_row(id, "test position error (SFA units, Bayesian decoding)", unit,
+                              stat_over(o, [](const auto& x) { return x.sfa_error; }), cfg, ""));
+  const Statistic ica = stat_over(o, [](const auto& x) { return x.ica_selectivity; });
+  const Statistic sfa = stat_over(o, [](const auto& x) { return x.sfa_selectivity; });
+  res.rows.push_back(make_row(id, "median place selectivity of ICA units (fraction of visited cells above half range)",
+                              "fraction", ica, cfg, ""));
+  res.rows.push_back(make_row(id, "median place selectivity of SFA units", "fraction", sfa, cfg, ""));
+  return {ica, sfa};
 }
 
 // Place-field figures of some units of one layer (units the layer lacks are skipped): files

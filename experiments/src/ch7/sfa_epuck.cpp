@@ -281,13 +281,7 @@ class SfaE3 final : public CatalogueExperiment {
     }
     timing["cross_validation_s"] = seconds_since(t0);
 
-    res.rows.push_back(make_row(id(), "test position error (SFA units, Bayesian decoding)", "cm",
-                                stat_over(o, [](const auto& x) { return x.sfa_error; }), cfg, ""));
-    const Statistic ica_sel = stat_over(o, [](const auto& x) { return x.ica_selectivity; });
-    const Statistic sfa_sel = stat_over(o, [](const auto& x) { return x.sfa_selectivity; });
-    res.rows.push_back(make_row(id(), "median place selectivity of ICA units (fraction of visited cells above half range)",
-                                "fraction", ica_sel, cfg, ""));
-    res.rows.push_back(make_row(id(), "median place selectivity of SFA units", "fraction", sfa_sel, cfg, ""));
+    const auto [ica_sel, sfa_sel] = add_sfa_and_selectivity_rows(res, id(), o, cfg, "cm");
     res.rows.push_back(make_row(id(), "test rows in cells no training row visited (held-out tenth)", "%",
                                 make_statistic(std::vector<double>{100.0 * o.front().test_unvisited}), cfg, ""));
 

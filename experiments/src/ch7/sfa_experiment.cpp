@@ -217,13 +217,7 @@ class RcSfaExperiment final : public CatalogueExperiment {
       note_if_notable(cv_row, why);
       res.rows.push_back(cv_row);
     }
-    res.rows.push_back(make_row(id(), "test position error (SFA units, Bayesian decoding)", "d.u.",
-                                     stat_over(o, [](const auto& x) { return x.sfa_error; }), cfg, ""));
-    const Statistic ica_sel = stat_over(o, [](const auto& x) { return x.ica_selectivity; });
-    const Statistic sfa_sel = stat_over(o, [](const auto& x) { return x.sfa_selectivity; });
-    res.rows.push_back(make_row(id(), "median place selectivity of ICA units (fraction of visited cells above half range)",
-                                     "fraction", ica_sel, cfg, ""));
-    res.rows.push_back(make_row(id(), "median place selectivity of SFA units", "fraction", sfa_sel, cfg, ""));
+    add_sfa_and_selectivity_rows(res, id(), o, cfg, "d.u.");
     const Statistic ica_sparse = stat_over(o, [](const auto& x) { return x.ica_sparsity; });
     const Statistic sfa_sparse = stat_over(o, [](const auto& x) { return x.sfa_sparsity; });
     res.rows.push_back(make_row(id(), "median spatial sparsity of ICA units (rectified, peak-normalised fields)",
